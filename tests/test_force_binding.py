@@ -18,7 +18,7 @@ def test_python_record_layout_is_the_firmware_s(fw):
     rec = fw.calib_default()
     table = CalibTable.decode(rec)
     assert table.encode() == rec
-    assert table.points[0][0] == 8 and table.pwm_running == 6
+    assert table.points[0][0] == 8 and (table.pwm_running, table.pwm_breakaway) == (2, 4)
     assert table.ref_temp_dC == 250
 
 
@@ -77,3 +77,19 @@ def test_commands_before_bring_up_are_refused_not_ready(fw):
     rig.rig.start(rig.cfg)  # no time advanced: the bus is still scanning
     assert rig.fw.grasp(5000) == ERR["GRASP_NOT_READY"]
     assert any(e.kind == "REFUSED" for e in rig.fw.grip_events())
+
+
+def test_a_calibration_document_becomes_the_record_the_firmware_takes(fw, tmp_path):
+    import json
+
+    from hil_sim.scenarios.grip_rig import SIM_UNIT_CALIB, load_calib
+
+    table = load_calib(SIM_UNIT_CALIB)
+    doc = json.loads(open(SIM_UNIT_CALIB, encoding="utf-8").read())
+    assert table.points[-1] == (doc["table"][-1]["pwm_counts"],
+                                round(doc["table"][-1]["force_N"] * 1000))
+    assert table.pos_open_counts == (200, 200)
+    assert fw.calib_put(table.encode()) == 0
+    del doc["friction"]
+    with pytest.raises(ValueError, match="missing or bad field"):
+        CalibTable.from_doc(doc)

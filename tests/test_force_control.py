@@ -30,7 +30,8 @@ def calib(firmware_lib):
 
 
 def block_rig(calib, gap_m=0.002, **kw) -> PlantRig:
-    rig = PlantRig(rigid_block(BLOCK_M, 1e6), jaw_width_m=BLOCK_M + 2 * gap_m, calib=calib, **kw)
+    rig = PlantRig(rigid_block(BLOCK_M, 1e6), jaw_width_m=BLOCK_M + 2 * gap_m, calib=calib,
+                   tactile=False, **kw)
     rig.start()
     return rig
 
@@ -44,7 +45,7 @@ def wait_state(rig, state, limit_ms=8000):
 
 
 def test_positive_pwm_closes_both_fingers(calib):
-    rig = PlantRig(calib=calib)
+    rig = PlantRig(calib=calib, tactile=False)
     rig.start()
     pos0 = [rig.fw.feedback(i).present_position for i in range(2)]
     rig.fw.calib_drive(40, 40)
@@ -107,7 +108,7 @@ def test_grasp_ceiling_is_obeyed(calib):
 
 
 def peak_overshoot(calib, obj, target_mN, gap_m=0.004):
-    rig = PlantRig(obj, jaw_width_m=obj.width_m + 2 * gap_m, calib=calib)
+    rig = PlantRig(obj, jaw_width_m=obj.width_m + 2 * gap_m, calib=calib, tactile=False)
     rig.start()
     assert rig.fw.grasp(target_mN) == 0
     wait_state(rig, "HOLDING", limit_ms=12000)

@@ -19,6 +19,8 @@ def test_pick_a_cherry_tomato_end_to_end(tmp_path, firmware_lib):
     assert "HOLDING" in report["states"]
     assert 0.5 <= report["peak_force_N"] <= 7.0  # inside the tomato's window
     assert png.stat().st_size > 10_000
+    assert report["tact_sum_peak"] > 1000  # the pads see the tomato (plotted below the force)
+    assert report["tactile_onsets"] >= 1
 
 
 def test_pick_refuses_a_force_outside_the_gripper_range():

@@ -17,6 +17,9 @@ typedef struct {
     uint16_t calib_err;
     force_ctrl_t ctrl;
     grasp_sm_t sm;
+    pos_ctrl_t pos;     // position mode (end of this file)
+    uint8_t mode;       // grip_mode_t
+    bool pos_host_lost; // the move was stopped for a silent host
     force_thermal_t th[FORCE_N_FINGERS];
     bus_feedback_t last_fb[FORCE_N_FINGERS]; // last good feedback: SQUEEZE goes on with it
     uint32_t bus_period_us;
@@ -31,6 +34,9 @@ typedef struct {
 } grip_app_t;
 
 static grip_app_t grip_g;
+
+static void grip_pos_tick(uint32_t now_us, uint32_t dt_us, const force_ctrl_fb_t *cfb,
+                          const force_ctrl_out_t *obs, force_ctrl_cmd_t *cmd);
 
 grip_app_cfg_t grip_app_default_cfg(void)
 {
@@ -87,6 +93,8 @@ void grip_app_init(uint32_t now_us, uint32_t bus_period_us)
     g->bus_period_us = bus_period_us > 0u ? bus_period_us : 1000u;
     grip_load_calib();
     force_ctrl_init(&g->ctrl, &g->cfg.ctrl, &g->cal);
+    pos_ctrl_cfg_t pos_cfg = pos_ctrl_default_cfg();
+    pos_ctrl_init(&g->pos, &pos_cfg, &g->cal);
     grasp_init(&g->sm, &g->cfg.grasp, now_us);
     grip_thermal_init(&g->cfg.thermal);
     g->last_tick_us = now_us;
@@ -173,6 +181,7 @@ static void grip_tick(uint32_t now_us)
     g->tactile_slip = false;
     force_ctrl_cmd_t cmd;
     grasp_step(&g->sm, &in, &cmd);
+    grip_pos_tick(now_us, dt_us, &cfb, &obs, &cmd);
     force_ctrl_step(&g->ctrl, &cmd, &cfb, dt_us, &g->out);
     bus_app_set_goal_pwm(g->out.pwm);
     g->ticks++;
@@ -253,6 +262,9 @@ tfg_err_t grip_app_set_thermal_mode(uint8_t mode)
 tfg_err_t grip_app_grasp(uint32_t now_us, int32_t force_mN, int32_t ceiling_mN, int32_t speed_um_s,
                          int32_t width_hint_um)
 {
+    if (grip_g.mode != GRIP_MODE_FORCE) {
+        return TFG_ERR_GRASP_MODE;
+    }
     return grasp_cmd_grasp(&grip_g.sm, now_us, force_mN, ceiling_mN, speed_um_s, width_hint_um);
 }
 
@@ -263,11 +275,15 @@ tfg_err_t grip_app_set_force(uint32_t now_us, int32_t force_mN)
 
 tfg_err_t grip_app_release(uint32_t now_us, int32_t width_um, int32_t speed_um_s)
 {
+    if (grip_g.mode != GRIP_MODE_FORCE) {
+        return TFG_ERR_GRASP_MODE;
+    }
     return grasp_cmd_release(&grip_g.sm, now_us, width_um, speed_um_s);
 }
 
 tfg_err_t grip_app_stop(uint32_t now_us)
 {
+    pos_ctrl_halt(&grip_g.pos); // position mode too: no drive
     return grasp_cmd_stop(&grip_g.sm, now_us);
 }
 
@@ -407,4 +423,94 @@ void grip_app_status(grip_status_t *out)
 bool grip_app_pop_event(grasp_event_t *out)
 {
     return grasp_pop_event(&grip_g.sm, out);
+}
+
+// Position mode. The grasp state machine stays IDLE (it still watches faults and the host);
+// with a move commanded, the position controller's PWM goes to the force controller as a RAW
+// drive, so its soft jaw limits and its 45 N hard PWM clamp still come last.
+static void grip_pos_tick(uint32_t now_us, uint32_t dt_us, const force_ctrl_fb_t *cfb,
+                          const force_ctrl_out_t *obs, force_ctrl_cmd_t *cmd)
+{
+    grip_app_t *g = &grip_g;
+    if (g->mode != GRIP_MODE_POSITION || g->pos.state == POS_IDLE) {
+        return;
+    }
+    if (g->sm.state != GRASP_IDLE) {
+        pos_ctrl_halt(&g->pos); // a fault: the state machine reports it and drives nothing
+        return;
+    }
+    if (g->sm.host_lost && !g->pos_host_lost) {
+        pos_ctrl_stop_here(&g->pos); // host silent: stop moving, keep what is held
+    }
+    g->pos_host_lost = g->sm.host_lost;
+    pos_ctrl_in_t in = {.valid = cfb->valid[0] && cfb->valid[1], .width_um = obs->width_um};
+    for (unsigned i = 0u; i < FORCE_N_FINGERS; i++) {
+        in.travel_um[i] = obs->travel_um[i];
+        in.speed_um_s[i] = obs->speed_um_s[i];
+        // The cooler of model and sensor: least PWM per newton, so the cap errs low.
+        int16_t t = cfb->winding_dC[i] < cfb->sensor_dC[i] ? cfb->winding_dC[i] : cfb->sensor_dC[i];
+        in.scale_q16[i] = force_ctrl_temp_scale_q16(&g->ctrl, t);
+    }
+    int32_t pwm_q8[FORCE_N_FINGERS];
+    if (pos_ctrl_step(&g->pos, &in, dt_us, pwm_q8)) {
+        uint16_t code = g->pos.state == POS_BLOCKED ? (uint16_t)TFG_ERR_GRASP_BLOCKED : 0u;
+        uint8_t why = g->pos.state == POS_BLOCKED ? GRASP_WHY_BLOCKED : GRASP_WHY_ARRIVED;
+        grasp_event(&g->sm, now_us, GRASP_EV_MOVE, why, code, obs->width_um);
+    }
+    cmd->mode = FORCE_CTRL_RAW;
+    for (unsigned i = 0u; i < FORCE_N_FINGERS; i++) {
+        // Round to whole counts toward zero: never above the ceiling's PWM.
+        cmd->raw_pwm[i] = (int16_t)(pwm_q8[i] / (1 << FORCE_PWM_Q));
+    }
+}
+
+tfg_err_t grip_app_set_mode(uint32_t now_us, uint8_t mode)
+{
+    grip_app_t *g = &grip_g;
+    (void)now_us;
+    if (mode != GRIP_MODE_FORCE && mode != GRIP_MODE_POSITION) {
+        return TFG_ERR_GRASP_ARG;
+    }
+    if (g->sm.state != GRASP_IDLE) {
+        return TFG_ERR_GRASP_STATE; // a grasp, release or fault is in progress
+    }
+    if (mode != g->mode) {
+        pos_ctrl_halt(&g->pos);
+        g->mode = mode;
+    }
+    return TFG_OK;
+}
+
+uint8_t grip_app_mode(void)
+{
+    return grip_g.mode;
+}
+
+tfg_err_t grip_app_move_to(uint32_t now_us, int32_t width_um, int32_t speed_um_s,
+                           int32_t ceiling_mN)
+{
+    grip_app_t *g = &grip_g;
+    grasp_host_alive(&g->sm, now_us);
+    if (g->mode != GRIP_MODE_POSITION) {
+        return TFG_ERR_GRASP_MODE;
+    }
+    if (g->sm.state != GRASP_IDLE) {
+        return TFG_ERR_GRASP_STATE;
+    }
+    if (!g->sm.ready) {
+        return TFG_ERR_GRASP_NOT_READY;
+    }
+    g->pos_host_lost = false;
+    return pos_ctrl_move(&g->pos, width_um, speed_um_s, ceiling_mN);
+}
+
+void grip_app_pos_status(grip_pos_status_t *out)
+{
+    const grip_app_t *g = &grip_g;
+    *out = (grip_pos_status_t){
+        .mode = g->mode,
+        .move_state = g->pos.state,
+        .target_um = g->pos.target_um,
+        .ceiling_mN = g->pos.ceiling_mN,
+    };
 }

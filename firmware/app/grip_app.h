@@ -14,6 +14,7 @@
 #include "force/force_calib.h"
 #include "force/force_ctrl.h"
 #include "force/force_thermal.h"
+#include "force/pos_ctrl.h"
 #include "grasp/grasp_sm.h"
 #include "tfg_err.h"
 
@@ -125,5 +126,35 @@ void grip_app_status(grip_status_t *out);
 
 /// Pop the oldest grasp event; false if none.
 bool grip_app_pop_event(grasp_event_t *out);
+
+/// Control modes (the link's enums.mode values).
+typedef enum {
+    GRIP_MODE_FORCE = 0,    ///< grasp force control (grasp / release / set_force)
+    GRIP_MODE_POSITION = 1, ///< width control (grip_app_move_to), force limited by a ceiling
+} grip_mode_t;
+
+/// Position-mode snapshot.
+typedef struct {
+    uint8_t mode;       ///< grip_mode_t
+    uint8_t move_state; ///< pos_state_t
+    int32_t target_um;  ///< move target width (um)
+    int32_t ceiling_mN; ///< move force ceiling (mN)
+} grip_pos_status_t;
+
+/// Switch mode (grip_mode_t): only while IDLE (TFG_ERR_GRASP_STATE otherwise); leaving
+/// POSITION ends the move (no drive). TFG_ERR_GRASP_ARG for a mode this build lacks.
+tfg_err_t grip_app_set_mode(uint32_t now_us, uint8_t mode);
+
+/// Present mode (grip_mode_t).
+uint8_t grip_app_mode(void);
+
+/// Position mode: move to width_um (um) at speed_um_s (um/s, 0 = default), pressing at most
+/// ceiling_mN (mN, 0 = 45 N). TFG_ERR_GRASP_MODE outside POSITION mode; clamps as pos_ctrl_move.
+/// The end is queued as a GRASP_EV_MOVE event (code TFG_OK arrived, TFG_ERR_GRASP_BLOCKED).
+tfg_err_t grip_app_move_to(uint32_t now_us, int32_t width_um, int32_t speed_um_s,
+                           int32_t ceiling_mN);
+
+/// Copy the position-mode status.
+void grip_app_pos_status(grip_pos_status_t *out);
 
 #endif

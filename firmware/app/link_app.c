@@ -6,7 +6,13 @@
 #include "bus_app.h"
 #include "grip_app.h"
 #include "hal_link.h"
+#include "hal_sys.h"
+#include "link_model.h"
+#include "tactile_link.h"
 #include "tfg_version.h"
+
+_Static_assert(FORCE_CALIB_REC_BYTES <= LINK_SRV_CALIB_MAX_BYTES, "record fits the link buffer");
+_Static_assert(HAL_SYS_UID_BYTES == LINK_HELLO_REPLY_UNIT_SERIAL_COUNT, "serial is the MCU UID");
 
 #define RX_CHUNK 64u  // bytes read from hal_link per call
 #define TX_CHUNK 128u // bytes pulled from the queue per write
@@ -21,6 +27,11 @@ typedef struct {
     uint16_t tx_off; // bytes of tx already written
     bool tx_blocked; // the last write was refused in part
     uint32_t control_period_us;
+    uint8_t restart;     // hal_sys_restart_t asked for by the host; 0 = none
+    uint32_t restart_us; // when it was asked for (us)
+    uint32_t up_last_us; // uptime: firmware time of the last step (us)
+    uint32_t up_rem_us;  // uptime below one ms (us)
+    uint32_t up_ms;      // uptime (ms), reported in hello so a host can tell a restart
 } link_app_t;
 
 static link_app_t link_g;
@@ -94,7 +105,7 @@ static void op_sample(link_state_t *out)
     grip_status_t st;
     grip_app_status(&st);
     out->grasp_state = link_state_of(st.state);
-    out->mode = LINK_MODE_FORCE;
+    out->mode = grip_app_mode();
     out->fault_flags = fault_flags(&st);
     out->target_force_mN = st.target_mN;
     out->est_force_mN = st.force_est_mN;
@@ -105,10 +116,14 @@ static void op_sample(link_state_t *out)
         out->servo_temp_dC[i] = (int16_t)(st.sensor_C[i] * 10);
         out->goal_pwm[i] = st.pwm[i];
     }
+    tactile_link_fill_state(out);
 }
 
 static bool op_pop_event(link_event_t *out)
 {
+    if (tactile_link_pop_event(out)) {
+        return true;
+    }
     grasp_event_t ev;
     while (grip_app_pop_event(&ev)) {
         memset(out, 0, sizeof(*out));
@@ -128,6 +143,9 @@ static bool op_pop_event(link_event_t *out)
             out->kind = LINK_EVENT_KIND_FAULT_SET;
             out->code = TFG_ERR_GRIP_HOST_TIMEOUT;
             out->fault_flags = LINK_FAULT_LINK_TIMEOUT;
+            return true;
+        case GRASP_EV_MOVE:
+            out->kind = LINK_EVENT_KIND_MOVE_DONE;
             return true;
         case GRASP_EV_HOST_BACK:
             out->kind = LINK_EVENT_KIND_FAULT_CLEARED;
@@ -158,12 +176,55 @@ static void op_identify(link_hello_reply_t *out)
     out->fw_version_major = version_part(&p);
     out->fw_version_minor = version_part(&p);
     out->fw_version_patch = version_part(&p);
-    memcpy(out->unit_serial, LINK_APP_UNIT_SERIAL, LINK_HELLO_REPLY_UNIT_SERIAL_COUNT);
+    hal_sys_unique_id(out->unit_serial);
     grip_status_t st;
     grip_app_status(&st);
     out->calib_id = st.calib_source == GRIP_CALIB_DEFAULT ? 0u : st.calib_id;
-    out->model_hash = 0u; // no on-board network loaded by this firmware yet
+    out->model_hash = link_model_hash();
     out->control_period_us = (uint16_t)link_g.control_period_us;
+    out->uptime_ms = link_g.up_ms;
+    hal_link_kind_t kind = hal_link_kind();
+    out->capabilities |= kind == HAL_LINK_USB ? LINK_CAPABILITY_USB : 0u;
+    out->capabilities |= kind == HAL_LINK_UART ? LINK_CAPABILITY_UART_LINK : 0u;
+    out->capabilities |= out->model_hash != 0u ? LINK_CAPABILITY_FORCE_NET : 0u;
+    out->capabilities |= hal_sys_has_bootloader() ? LINK_CAPABILITY_BOOTLOADER : 0u;
+    out->capabilities |= tactile_link_capabilities();
+}
+
+static uint16_t op_calib_get(uint8_t *out, uint32_t *calib_id)
+{
+    grip_status_t st;
+    grip_app_status(&st);
+    *calib_id = st.calib_source == GRIP_CALIB_DEFAULT ? 0u : st.calib_id;
+    return (uint16_t)grip_app_calib_get(out);
+}
+
+static tfg_err_t op_calib_put(uint32_t now_us, const uint8_t *rec, uint16_t n, uint32_t calib_id)
+{
+    (void)now_us;
+    static force_calib_t c; // ~300 bytes: off the stack
+    tfg_err_t e = force_calib_decode(rec, n, &c);
+    if (e != TFG_OK) {
+        return e;
+    }
+    if (c.calib_id != calib_id) {
+        return TFG_ERR_CAL_STAGE_ID; // the host's record and its commit disagree
+    }
+    return grip_app_calib_put(rec, n);
+}
+
+static tfg_err_t op_reboot(uint32_t now_us, bool bootloader)
+{
+    if (bootloader && !hal_sys_has_bootloader()) {
+        return TFG_ERR_LINK_UNSUPPORTED;
+    }
+    // Open first: a restart drops the servos' torque, and nothing may be left squeezed
+    // by a drive that stops mid-grasp. Refusal (e.g. already open) changes nothing here.
+    (void)grip_app_set_mode(now_us, GRIP_MODE_FORCE); // ends a position move (if IDLE)
+    (void)grip_app_release(now_us, 0, 0);
+    link_g.restart = (uint8_t)(bootloader ? HAL_SYS_RESTART_BOOTLOADER : HAL_SYS_RESTART_FIRMWARE);
+    link_g.restart_us = now_us;
+    return TFG_OK;
 }
 
 static const link_srv_ops_t grip_ops = {
@@ -176,13 +237,22 @@ static const link_srv_ops_t grip_ops = {
     .sample = op_sample,
     .pop_event = op_pop_event,
     .identify = op_identify,
+    .move_to = grip_app_move_to,
+    .set_mode = grip_app_set_mode,
+    .calib_get = op_calib_get,
+    .calib_put = op_calib_put,
+    .reboot = op_reboot,
+    .clear_faults = NULL, // faults are derived live from their causes: nothing is latched
+    .tactile_baseline = tactile_link_baseline,
+    .tactile_request = tactile_link_request,
+    .tactile_chunk = tactile_link_chunk,
 };
 
 void link_app_init(uint32_t now_us, uint32_t control_period_us)
 {
-    (void)now_us;
     memset(&link_g, 0, sizeof(link_g));
     link_g.control_period_us = control_period_us > 0xFFFFu ? 0xFFFFu : control_period_us;
+    link_g.up_last_us = now_us;
     link_srv_init(&link_g.srv, &grip_ops);
 }
 
@@ -226,8 +296,30 @@ static void do_tx(void)
     }
 }
 
+// A requested restart happens once the ack has left and the grip is open (or too late).
+static void restart_if_due(uint32_t now_us)
+{
+    uint32_t age_us = now_us - link_g.restart_us;
+    if (link_g.restart == 0u || age_us < LINK_APP_RESTART_MIN_US) {
+        return;
+    }
+    grip_status_t st;
+    grip_app_status(&st);
+    bool sent = link_g.tx_off == link_g.tx_n && !link_srv_tx_pending(&link_g.srv);
+    bool open =
+        !grasp_is_force_state(st.state) && st.state != GRASP_OPENING && st.state != GRASP_RELEASING;
+    if ((sent && open) || age_us >= LINK_APP_RESTART_MAX_US) {
+        hal_sys_restart((hal_sys_restart_t)link_g.restart);
+        link_g.restart = 0u; // host port: the request is recorded and we go on
+    }
+}
+
 void link_app_step(uint32_t now_us)
 {
+    link_g.up_rem_us += now_us - link_g.up_last_us; // 32-bit time wraps; the sum does not
+    link_g.up_last_us = now_us;
+    link_g.up_ms += link_g.up_rem_us / 1000u;
+    link_g.up_rem_us %= 1000u;
     do_rx(now_us);
     if (hal_link_connected()) {
         grip_status_t st;
@@ -236,6 +328,7 @@ void link_app_step(uint32_t now_us)
         do_tx();
     }
     do_rx(now_us); // room may have been made by the write
+    restart_if_due(now_us);
 }
 
 uint32_t link_app_next_wakeup_us(uint32_t now_us)
@@ -244,7 +337,7 @@ uint32_t link_app_next_wakeup_us(uint32_t now_us)
     if (rx_waiting && link_txq_room(&link_g.srv.txq, LINK_CLASS_REPLY) > 0u) {
         return now_us;
     }
-    if (link_g.tx_blocked || rx_waiting) {
+    if (link_g.tx_blocked || rx_waiting || link_g.restart != 0u) {
         return now_us + LINK_APP_TX_RETRY_US;
     }
     return link_srv_next_due_us(&link_g.srv, now_us);

@@ -3,8 +3,8 @@
 // application (commands, host watchdog, events) and to the bus and grip
 // status (state telemetry). One static instance (no heap).
 //
-// Unit serial: LINK_APP_UNIT_SERIAL, a constant for every unit until the
-// ports report the MCU's unique ID; the host must not rely on it yet.
+// Unit serial: the MCU's unique ID (hal_sys_unique_id). Reboot/bootloader:
+// the grip is opened, the ack sent, then hal_sys_restart (see below).
 #ifndef LINK_APP_H
 #define LINK_APP_H
 
@@ -12,8 +12,11 @@
 
 #include "link_srv.h"
 
-#define LINK_APP_UNIT_SERIAL "TFG-UNSET-00" ///< 12 bytes sent as unit_serial (placeholder)
-#define LINK_APP_TX_RETRY_US 500u           ///< retry a refused write after this long (us)
+#define LINK_APP_TX_RETRY_US 500u ///< retry a refused write after this long (us)
+/// Restart no sooner than this after the request, so the ack has left the device (us).
+#define LINK_APP_RESTART_MIN_US 20000u
+/// Restart at the latest this long after the request, open or not (us).
+#define LINK_APP_RESTART_MAX_US 2000000u
 
 /// Start the link; control_period_us: the control loop period reported in hello (us).
 void link_app_init(uint32_t now_us, uint32_t control_period_us);

@@ -3,6 +3,10 @@
 
 #include <string.h>
 
+#include "link_srv_int.h"
+#include "link_tactile.h"
+#include "link_visual.h"
+
 static bool time_reached(uint32_t now_us, uint32_t t_us)
 {
     return (int32_t)(now_us - t_us) >= 0;
@@ -81,7 +85,14 @@ static void on_hello(link_srv_t *s, uint16_t seq, uint32_t now_us)
     m.u.hello_reply.proto_version = LINK_PROTO_VERSION;
     m.u.hello_reply.schema_hash = LINK_SCHEMA_HASH;
     m.u.hello_reply.max_payload = LINK_MAX_PAYLOAD;
-    reply_msg(s, &m, seq, now_us);
+    // Not kept as "the" reply: a repeated hello is answered afresh (on_frame), and the answer
+    // to the last command stays for a host that re-sends that command after reconnecting.
+    (void)seq;
+    uint8_t buf[LINK_MAX_PAYLOAD];
+    size_t n = 0u;
+    if (link_msg_encode(&m, buf, sizeof(buf), &n) == TFG_OK) {
+        (void)link_txq_send(&s->txq, m.id, buf, n, now_us);
+    }
 }
 
 // Force limits are checked here as well as in the grip: a request beyond them is refused,
@@ -139,8 +150,15 @@ static void on_set_mode(link_srv_t *s, uint8_t mode, uint16_t seq, uint32_t now_
 {
     if (s->ops->grasp_state() != LINK_GRASP_STATE_IDLE) {
         refuse(s, LINK_MSG_SET_MODE, seq, TFG_ERR_GRASP_STATE, s->ops->grasp_state(), now_us);
+    } else if (s->ops->set_mode != NULL) {
+        tfg_err_t rc = s->ops->set_mode(now_us, mode);
+        if (rc != TFG_OK) {
+            refuse(s, LINK_MSG_SET_MODE, seq, rc, mode, now_us); // detail: the mode refused
+        } else {
+            ack_result(s, LINK_MSG_SET_MODE, seq, TFG_OK, now_us);
+        }
     } else if (mode != LINK_MODE_FORCE) {
-        // Only force mode exists in this firmware so far; detail names the mode refused.
+        // Without a set_mode op only force mode exists; detail names the mode refused.
         refuse(s, LINK_MSG_SET_MODE, seq, TFG_ERR_GRASP_ARG, mode, now_us);
     } else {
         ack_result(s, LINK_MSG_SET_MODE, seq, TFG_OK, now_us);
@@ -193,10 +211,59 @@ static void dispatch(link_srv_t *s, const link_msg_t *m, uint16_t seq, uint32_t 
         reply_msg(s, &r, seq, now_us);
         break;
     }
+    case LINK_MSG_MOVE_TO:
+        link_srv_on_move_to(s, &m->u.move_to, seq, now_us);
+        break;
+    case LINK_MSG_CALIB_GET:
+        link_srv_on_calib_get(s, m->u.calib_get.offset, seq, now_us);
+        break;
+    case LINK_MSG_CALIB_PUT:
+        link_srv_on_calib_put(s, &m->u.calib_put, seq, now_us);
+        break;
+    case LINK_MSG_CALIB_COMMIT:
+        link_srv_on_calib_commit(s, &m->u.calib_commit, seq, now_us);
+        break;
+    case LINK_MSG_REBOOT:
+    case LINK_MSG_BOOTLOADER:
+        link_srv_on_reboot(s, m->id, seq, now_us);
+        break;
+    case LINK_MSG_TACTILE_BASELINE:
+    case LINK_MSG_TACTILE_REQUEST:
+        ack_result(s, m->id, seq, link_tactile_command(s, m, now_us), now_us);
+        break;
+    case LINK_MSG_CLEAR_FAULTS:
+        link_srv_on_clear_faults(s, m->u.clear_faults.fault_mask, seq, now_us);
+        break;
+    case LINK_MSG_VISUAL_TOKENS:
+        ack_result(s, m->id, seq, link_visual_on_chunk(&m->u.visual_tokens, now_us), now_us);
+        break;
     default:
         // In the schema but not implemented by this firmware yet: refused, detail = 1.
         refuse(s, m->id, seq, TFG_ERR_LINK_UNKNOWN_MSG, 1, now_us);
         break;
+    }
+}
+
+void link_srv_reply(link_srv_t *s, const link_msg_t *m, uint16_t cmd_seq, uint32_t now_us)
+{
+    reply_msg(s, m, cmd_seq, now_us);
+}
+
+void link_srv_refuse(link_srv_t *s, uint8_t id, uint16_t seq, tfg_err_t err, int32_t detail,
+                     uint32_t now_us)
+{
+    refuse(s, id, seq, err, detail, now_us);
+}
+
+void link_srv_done(link_srv_t *s, uint8_t id, uint16_t seq, tfg_err_t rc, int32_t detail,
+                   uint32_t now_us)
+{
+    if (rc == TFG_OK && detail != 0) {
+        s->st.commands++;
+        s->last_cmd_seq = seq;
+        ack(s, id, seq, TFG_OK, detail, now_us);
+    } else {
+        ack_result(s, id, seq, rc, now_us);
     }
 }
 
@@ -210,7 +277,9 @@ static void on_frame(link_srv_t *s, const link_frame_t *f, uint32_t now_us)
     }
     if (v == LINK_SEQ_DUP) {
         s->st.dup++;
-        if (s->have_reply && s->reply_seq == seq) {
+        if (f->hdr.msg_id == LINK_MSG_HELLO) {
+            on_hello(s, seq, now_us); // idempotent: a lost hello_reply is simply made again
+        } else if (s->have_reply && s->reply_seq == seq) {
             (void)link_txq_send(&s->txq, s->reply_id, s->reply, s->reply_n, now_us);
         } else {
             ack(s, f->hdr.msg_id, seq, TFG_ERR_LINK_DUPLICATE, 0, now_us);
@@ -311,6 +380,7 @@ void link_srv_poll(link_srv_t *s, uint32_t ticks, uint32_t now_us)
         send_status(s, now_us);
         s->next_status_us = now_us + (uint32_t)s->status_period_ms * 1000u;
     }
+    link_tactile_poll(s, now_us); // after state and status: chunks take what room is left
 }
 
 size_t link_srv_pull(link_srv_t *s, uint8_t *dst, size_t cap)

@@ -23,6 +23,7 @@
 #define LINK_SRV_STATE_DECIMATION 10u  ///< default: state every 10 control ticks (100 Hz at 1 kHz)
 #define LINK_SRV_HARD_CEILING_mN 45000 ///< no force request above this is ever obeyed (mN)
 #define LINK_SRV_FORCE_MIN_mN 450      ///< smallest force a grasp may ask for (mN)
+#define LINK_SRV_CALIB_MAX_BYTES 320u  ///< largest calibration blob staged or read (bytes)
 
 /// What the server drives; every call gets the firmware time (us). Return tfg_err_t codes.
 typedef struct {
@@ -45,6 +46,30 @@ typedef struct {
     bool (*pop_event)(link_event_t *out);
     /// Fill the identity fields of a hello reply (versions and hashes are the server's).
     void (*identify)(link_hello_reply_t *out);
+    /// Position mode: move to width_um at speed_um_s, force limited by ceiling_mN (already
+    /// checked against the hard ceiling). NULL: no position mode, move_to is refused.
+    tfg_err_t (*move_to)(uint32_t now_us, int32_t width_um, int32_t speed_um_s, int32_t ceiling_mN);
+    /// Switch to mode (link_mode_t; the server has checked the grip is IDLE). NULL: only FORCE.
+    tfg_err_t (*set_mode)(uint32_t now_us, uint8_t mode);
+    /// Encode the active calibration record into out; returns its length (bytes, at most
+    /// LINK_SRV_CALIB_MAX_BYTES) and its identifier in *calib_id. NULL: calib_get refused.
+    uint16_t (*calib_get)(uint8_t *out, uint32_t *calib_id);
+    /// Check, store and activate a record of n bytes whose calib_id must be calib_id (the
+    /// server has checked length and CRC-32). NULL: calib_commit refused.
+    tfg_err_t (*calib_put)(uint32_t now_us, const uint8_t *rec, uint16_t n, uint32_t calib_id);
+    /// Open the grip, then restart (bootloader: into the system bootloader) once the ack has
+    /// gone. TFG_OK if it will happen; NULL or TFG_ERR_LINK_UNSUPPORTED: not on this build.
+    tfg_err_t (*reboot)(uint32_t now_us, bool bootloader);
+    /// Clear the faults in mask whose cause is gone; *still = those of mask still present
+    /// (LINK_FAULT_* bits). NULL: faults clear themselves, only present ones are reported.
+    tfg_err_t (*clear_faults)(uint32_t now_us, uint32_t mask, uint32_t *still);
+    /// tactile_baseline: capture over n_frames scans. NULL: no pads, refused (link_tactile.h).
+    tfg_err_t (*tactile_baseline)(uint32_t now_us, uint8_t n_frames);
+    /// tactile_request: send the next n_frames full frames. NULL: no pads, refused.
+    tfg_err_t (*tactile_request)(uint32_t now_us, uint8_t n_frames);
+    /// Next tactile_chunk to send, streaming every decimation-th scan (0: requested ones only);
+    /// false if none. NULL: no tactile frames.
+    bool (*tactile_chunk)(uint16_t decimation, link_tactile_chunk_t *out);
 } link_srv_ops_t;
 
 /// Counters since init.
@@ -58,23 +83,27 @@ typedef struct {
 
 /// Server state (one per link; static storage).
 typedef struct {
-    const link_srv_ops_t *ops;       ///< what it drives
-    link_decoder_t dec;              ///< frames from the host
-    link_seq_t seq;                  ///< their sequence numbers
-    link_txq_t txq;                  ///< frames to the host
-    uint16_t state_decimation;       ///< state every N ticks; 0 = off
-    uint16_t tactile_decimation;     ///< stored; full tactile frames are not produced yet
-    uint16_t status_period_ms;       ///< link_status period; 0 = off (ms)
-    uint32_t next_status_us;         ///< when the next link_status is due (us)
-    bool ticked;                     ///< a tick has been seen since init
-    uint32_t last_tick;              ///< control tick count of the last call (count)
-    uint16_t last_cmd_seq;           ///< sequence number of the last command executed
-    bool have_reply;                 ///< reply_* holds the answer to the newest command
-    uint16_t reply_seq;              ///< sequence number of that command
-    uint8_t reply_id;                ///< its reply message ID
-    uint16_t reply_n;                ///< its reply payload length (bytes)
-    uint8_t reply[LINK_MAX_PAYLOAD]; ///< its reply payload
-    link_srv_stats_t st;             ///< counters
+    const link_srv_ops_t *ops;               ///< what it drives
+    link_decoder_t dec;                      ///< frames from the host
+    link_seq_t seq;                          ///< their sequence numbers
+    link_txq_t txq;                          ///< frames to the host
+    uint16_t state_decimation;               ///< state every N ticks; 0 = off
+    uint16_t tactile_decimation;             ///< full tactile frame every N scans; 0 = off
+    uint16_t status_period_ms;               ///< link_status period; 0 = off (ms)
+    uint32_t next_status_us;                 ///< when the next link_status is due (us)
+    bool ticked;                             ///< a tick has been seen since init
+    uint32_t last_tick;                      ///< control tick count of the last call (count)
+    uint16_t last_cmd_seq;                   ///< sequence number of the last command executed
+    bool have_reply;                         ///< reply_* holds the answer to the newest command
+    uint16_t reply_seq;                      ///< sequence number of that command
+    uint8_t reply_id;                        ///< its reply message ID
+    uint16_t reply_n;                        ///< its reply payload length (bytes)
+    uint8_t reply[LINK_MAX_PAYLOAD];         ///< its reply payload
+    link_srv_stats_t st;                     ///< counters
+    uint16_t stage_total;                    ///< calib_put: announced blob length (bytes); 0 = none
+    uint16_t stage_n;                        ///< calib_put: bytes staged so far, in order (bytes)
+    uint8_t stage[LINK_SRV_CALIB_MAX_BYTES]; ///< calib_put staging area
+    uint8_t calib_rd[LINK_SRV_CALIB_MAX_BYTES]; ///< calib_get: the record being read
 } link_srv_t;
 
 /// Start with nothing queued, default telemetry rates.

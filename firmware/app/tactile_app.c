@@ -14,6 +14,9 @@ typedef struct {
     tact_proc_t proc;
     uint32_t wake_us;
     tactile_app_frame_hook_t hook;
+    bool have_frame;          // a frame was processed since init
+    uint32_t last_seq;        // its number
+    uint32_t last_t_start_us; // its first column drive (us)
 } tactile_app_t;
 
 static tactile_app_t g_tact;
@@ -101,6 +104,9 @@ void tactile_app_step(uint32_t now_us)
     // Process before moving on: the frame buffer is refilled by later bursts.
     if (out.frame_ready) {
         tact_proc_frame(&g_tact.proc, &g_tact.scan.frame);
+        g_tact.have_frame = true;
+        g_tact.last_seq = g_tact.scan.frame.seq;
+        g_tact.last_t_start_us = g_tact.scan.frame.t_start_us;
         if (g_tact.hook != NULL) {
             g_tact.hook(&g_tact.scan.frame, &g_tact.proc);
         }
@@ -135,6 +141,23 @@ void tactile_app_freeze_baseline(bool frozen)
 tfg_err_t tactile_app_capture_baseline(void)
 {
     return tact_proc_capture_baseline(&g_tact.proc);
+}
+
+tfg_err_t tactile_app_capture_baseline_n(uint8_t n_frames)
+{
+    return tact_proc_capture_baseline_n(&g_tact.proc, n_frames);
+}
+
+bool tactile_app_running(void)
+{
+    return g_tact.running;
+}
+
+bool tactile_app_last_frame(uint32_t *seq, uint32_t *t_start_us)
+{
+    *seq = g_tact.last_seq;
+    *t_start_us = g_tact.last_t_start_us;
+    return g_tact.have_frame;
 }
 
 bool tactile_app_pad_usable(uint8_t pad)

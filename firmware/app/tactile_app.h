@@ -47,6 +47,15 @@ void tactile_app_freeze_baseline(bool frozen);
 /// Ask for a new baseline capture (refused while frozen or in contact).
 tfg_err_t tactile_app_capture_baseline(void);
 
+/// Same, as the median of n_frames scans (0: the configured count; see tact_proc.h).
+tfg_err_t tactile_app_capture_baseline_n(uint8_t n_frames);
+
+/// True once tactile_app_init succeeded (the pads are being scanned).
+bool tactile_app_running(void);
+
+/// Number (seq) and start time (us) of the last frame processed; false before the first.
+bool tactile_app_last_frame(uint32_t *seq, uint32_t *t_start_us);
+
 /// True if pad's tactile data can be used by the grasp logic (else: force control only).
 bool tactile_app_pad_usable(uint8_t pad);
 

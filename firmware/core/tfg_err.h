@@ -35,6 +35,7 @@ typedef enum {
     TFG_ERR_LINK_ARG = 130,           ///< output buffer too small or bad arguments
     TFG_ERR_LINK_DUPLICATE = 131,     ///< sequence number already seen: not executed again
     TFG_ERR_LINK_STALE = 132,         ///< sequence number older than the duplicate window
+    TFG_ERR_LINK_UNSUPPORTED = 133,   ///< command not offered by this build (e.g. no bootloader)
 
     /* 200-219: device status, from the ERR byte of a status packet (bits 6..0 + 200) */
     TFG_ERR_DEV_RESULT_FAIL = 201, ///< servo could not process the instruction
@@ -49,6 +50,7 @@ typedef enum {
     /* 220-239: gripper faults found by the control application */
     TFG_ERR_GRIP_FEEDBACK = 220,     ///< servo feedback missing or stale (bus fault, servo lost)
     TFG_ERR_GRIP_HOST_TIMEOUT = 221, ///< host not heard within its watchdog timeout
+    TFG_ERR_GRIP_FAULT_ACTIVE = 222, ///< clear_faults refused: the fault's cause is still present
 
     /* 300-399: a limit is active (the command was clamped or refused) */
     TFG_ERR_LIMIT_FORCE = 300,       ///< force request above the active ceiling
@@ -82,11 +84,16 @@ typedef enum {
     TFG_ERR_CAL_CORRUPT = 504,      ///< stored record damaged (magic, length or CRC)
     TFG_ERR_CAL_MISSING = 505,      ///< no calibration record stored
     TFG_ERR_NVM_IO = 506,           ///< non-volatile storage read, erase or program failed
+    TFG_ERR_CAL_STAGE_LENGTH = 507, ///< staged blob: chunk out of order, gaps, or wrong length
+    TFG_ERR_CAL_STAGE_CRC = 508,    ///< staged blob: CRC-32 differs from the one committed
+    TFG_ERR_CAL_STAGE_ID = 509,     ///< staged blob: calib_id differs from the one committed
 
     /* 520-539: grasp commands */
     TFG_ERR_GRASP_STATE = 520,     ///< command not allowed in the present grasp state
     TFG_ERR_GRASP_NOT_READY = 521, ///< servos not running (bring-up, fault)
     TFG_ERR_GRASP_ARG = 522,       ///< command argument invalid
+    TFG_ERR_GRASP_MODE = 523,      ///< command belongs to another control mode (move_to in FORCE)
+    TFG_ERR_GRASP_BLOCKED = 524,   ///< position move stopped short of its target (in the way)
 
     /* 900-999: firmware bugs caught by an assert; gripper goes to its safe state */
     TFG_ERR_ASSERT = 900, ///< internal invariant violated

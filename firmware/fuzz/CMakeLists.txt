@@ -47,3 +47,21 @@ add_test(NAME fuzz_link_frame_smoke
          COMMAND fuzz_link_frame -runs=100000 -seed=1 -max_len=2048 ${TFG_FUZZ_LINK_SCRATCH}
                  ${CMAKE_CURRENT_SOURCE_DIR}/corpus/link_frame)
 set_tests_properties(fuzz_link_frame_smoke PROPERTIES FIXTURES_REQUIRED fuzz_link_scratch)
+
+# Link server command handling (firmware/app/link_srv*.c) against a checking fake grip.
+target_compile_options(tfg_app PRIVATE -fsanitize=fuzzer-no-link)
+add_executable(fuzz_link_srv fuzz_link_srv.c)
+target_compile_options(fuzz_link_srv PRIVATE -fsanitize=fuzzer)
+target_link_options(fuzz_link_srv PRIVATE -fsanitize=fuzzer)
+target_link_libraries(fuzz_link_srv PRIVATE tfg_app tfg_core)
+set(TFG_FUZZ_SRV_SCRATCH ${CMAKE_CURRENT_BINARY_DIR}/scratch_link_srv)
+add_test(NAME fuzz_link_srv_scratch_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${TFG_FUZZ_SRV_SCRATCH})
+add_test(NAME fuzz_link_srv_scratch_make
+         COMMAND ${CMAKE_COMMAND} -E make_directory ${TFG_FUZZ_SRV_SCRATCH})
+set_tests_properties(fuzz_link_srv_scratch_clean PROPERTIES FIXTURES_SETUP fuzz_srv_clean)
+set_tests_properties(fuzz_link_srv_scratch_make PROPERTIES
+                     FIXTURES_REQUIRED fuzz_srv_clean FIXTURES_SETUP fuzz_srv_scratch)
+add_test(NAME fuzz_link_srv_smoke
+         COMMAND fuzz_link_srv -runs=50000 -seed=1 -max_len=4096 ${TFG_FUZZ_SRV_SCRATCH}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/link_srv)
+set_tests_properties(fuzz_link_srv_smoke PROPERTIES FIXTURES_REQUIRED fuzz_srv_scratch)

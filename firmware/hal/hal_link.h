@@ -21,4 +21,15 @@ size_t hal_link_rx_pending(void);
 /// True while a host is attached (USB configured and port open, or a simulator attached).
 bool hal_link_connected(void);
 
+/// What carries the link on this build.
+typedef enum {
+    HAL_LINK_NONE = 0, ///< no host link (never connected)
+    HAL_LINK_SIM = 1,  ///< the simulator's byte rings (host port)
+    HAL_LINK_USB = 2,  ///< USB CDC-ACM device
+    HAL_LINK_UART = 3, ///< a UART with the same framing
+} hal_link_kind_t;
+
+/// The transport of this build (reported to the host as a capability).
+hal_link_kind_t hal_link_kind(void);
+
 #endif

@@ -115,3 +115,27 @@ def test_equal_lowest_readings_are_refused_not_a_traceback() -> None:
     with pytest.raises(ValueError, match="no two rising"):
         run_sim("flat", (8, 12, 30), gauge="manual",
                 manual=ManualGauge(io.StringIO("1.0\n1.0\n1.0\n"), io.StringIO()))
+
+
+def test_serial_gauge_reads_the_simulated_hx711_board_through_a_pty() -> None:
+    _firmware_or_skip()
+    from tfg.calib.procedure import run_sim
+
+    # The board prints grams-force here (as many HX711 sketches do); read back in N.
+    res = run_sim("serialunit", COARSE, gauge="serial", gauge_unit="g")
+    direct = _run()
+    assert res.doc["source"] == "sim/serial"
+    assert res.fit.flagged == [] and res.fit.residual_rms_N <= 0.2
+    # The same board, the same steps: through the port or read directly, the same map.
+    for a, b in zip(res.doc["table"], direct.doc["table"], strict=True):
+        assert a["force_N"] == pytest.approx(b["force_N"], abs=0.05)
+
+
+def test_cli_serial_gauge_port_rules_are_one_line_each(capsys) -> None:
+    assert main(["calib", "force", "--unit", "u1", "--gauge", "serial"]) == 2
+    assert "--gauge-port" in capsys.readouterr().err
+    assert main(["calib", "force", "--sim", "--unit", "u1", "--gauge", "serial",
+                 "--gauge-port", "/dev/ttyUSB1"]) == 2
+    assert "pseudo-terminal" in capsys.readouterr().err
+    assert main(["calib", "force", "--sim", "--unit", "u1", "--gauge-port", "/dev/ttyUSB1"]) == 2
+    assert "for --gauge serial" in capsys.readouterr().err

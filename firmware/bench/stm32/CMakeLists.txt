@@ -7,7 +7,8 @@ set(bench_dir ${CMAKE_CURRENT_SOURCE_DIR})
 add_executable(tfg_nn_bench
   ${bench_dir}/bench_nn_main.c ${bench_dir}/bench_count.c
   ${port_dir}/startup.c ${port_dir}/fault.c ${port_dir}/clock.c ${port_dir}/gpio.c
-  ${port_dir}/uart_brr.c ${port_dir}/debug_uart.c ${port_dir}/text.c ${port_dir}/semihost.c)
+  ${port_dir}/uart_brr.c ${port_dir}/debug_uart.c ${port_dir}/text.c ${port_dir}/semihost.c
+  ${port_dir}/hal_sys_stm32.c)
 set_target_properties(tfg_nn_bench PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${linker_script})
 target_include_directories(tfg_nn_bench PRIVATE ${port_dir} ${bench_dir})
 target_link_libraries(tfg_nn_bench PRIVATE tfg_core)
@@ -40,7 +41,8 @@ set_tests_properties(stm32_nn_kernel_paths_agree_in_qemu PROPERTIES SKIP_RETURN_
 add_executable(tfg_force_net_bench
   ${bench_dir}/bench_force_net_main.c ${bench_dir}/bench_count.c
   ${port_dir}/startup.c ${port_dir}/fault.c ${port_dir}/clock.c ${port_dir}/gpio.c
-  ${port_dir}/uart_brr.c ${port_dir}/debug_uart.c ${port_dir}/text.c ${port_dir}/semihost.c)
+  ${port_dir}/uart_brr.c ${port_dir}/debug_uart.c ${port_dir}/text.c ${port_dir}/semihost.c
+  ${port_dir}/hal_sys_stm32.c)
 set_target_properties(tfg_force_net_bench PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${linker_script})
 target_include_directories(tfg_force_net_bench PRIVATE ${port_dir} ${bench_dir})
 target_link_libraries(tfg_force_net_bench PRIVATE tfg_force_net tfg_core)

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "bench_count.h"
+#include "nn/nn_fixed.h"
 #include "nn/nn_kernels.h"
 #include "port_run.h"
 #include "semihost.h"
@@ -306,6 +307,52 @@ static void bench_add(void)
     bench_report("add_1024", "c", "elements", TOK * DIM, bench_count_instr(t0, t1));
 }
 
+// ---- the requantization's SMLAL/QADD/SSAT forms on the M4 against their C definitions ----
+static uint32_t bench_requant_cases(uint32_t e, int32_t acc, int32_t m, int32_t zp)
+{
+    const int32_t want = nn_rdbpot(nn_srdhm(acc, m), e); // the spec's two roundings
+    const int64_t c = nn_requant_c(e);
+    uint32_t bad = nn_requant_right_c(acc, m, c, e - 1u) != want;
+    bad += nn_requantize(acc, m, -(int32_t)e) != want;
+    if (e <= 23u) { // the output zero point folded into the constant, as the kernels do
+        const int64_t cz = c + (int64_t)zp * ((int64_t)1 << (31u + e));
+        bad += nn_requant_right_c(acc, m, cz, e - 1u) != want + zp;
+    }
+    const int64_t sum = (int64_t)acc + m, diff = (int64_t)acc - m;
+    bad += nn_qadd32(acc, m) != nn_sat32(sum);
+    bad += nn_qsub32(acc, -m) != nn_sat32(sum);
+    bad += nn_qsub32(acc, m) != nn_sat32(diff);
+    bad += nn_sat8(nn_asr32(acc, e)) != nn_clamp_s8(nn_asr32(acc, e), NULL);
+    return bad;
+}
+
+static void bench_requant_check(void)
+{
+    static const int32_t edge_acc[] = {0,         1,          -1,      2,          -2,    INT32_MAX,
+                                       INT32_MIN, -INT32_MAX, 1 << 30, -(1 << 30), 12345, -12345};
+    static const int32_t edge_m[] = {0, 1, 2, 1 << 29, 1 << 30, (1 << 30) + 1, INT32_MAX};
+    uint32_t cases = 0u, bad = 0u;
+    for (uint32_t e = 1u; e <= 31u; e++) {
+        for (uint32_t i = 0; i < sizeof edge_acc / sizeof edge_acc[0]; i++) {
+            for (uint32_t j = 0; j < sizeof edge_m / sizeof edge_m[0]; j++) {
+                bad += bench_requant_cases(e, edge_acc[i], edge_m[j], -128);
+                cases++;
+            }
+        }
+        for (uint32_t k = 0; k < 2000u; k++) {
+            (void)bench_rand(0, 1); // next state: its 32 bits as acc, then as m
+            const int32_t acc = nn_asr32(nn_s32(g_rng), k % 24u);
+            (void)bench_rand(0, 1);
+            const int32_t m = (int32_t)(g_rng >> 1);
+            bad += bench_requant_cases(e, acc, m, bench_rand(-128, 127));
+            cases++;
+        }
+    }
+    g_all_equal = g_all_equal && bad == 0u;
+    bench_line("requantize on the M4 (SMLAL, QADD/QSUB, SSAT) vs the C spec: cases=", cases,
+               " differing=", bad, bad == 0u ? " (all equal)" : " (MISMATCH)");
+}
+
 int main(void)
 {
     bench_count_init();
@@ -314,6 +361,7 @@ int main(void)
     const uint32_t calib_iter = 100000u;
     bench_line("calibration loop expected=", 2u * calib_iter,
                " measured=", bench_count_calibrate(calib_iter), " instr");
+    bench_requant_check();
     bench_fc();
     bench_tokens();
     bench_conv();

@@ -6,4 +6,5 @@ target_sources(tfg_core PRIVATE
   force_calib_default.c
   force_thermal.c
   force_ctrl.c
-  force_ctrl_modes.c)
+  force_ctrl_modes.c
+  pos_ctrl.c)

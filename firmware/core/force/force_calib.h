@@ -25,9 +25,11 @@
 #define FORCE_MIN_mN 450            ///< smallest commandable grip force (mN), the paper's 0.45 N
 #define FORCE_PWM_FULL_SCALE 885    ///< Goal PWM for 100 % duty (counts)
 #define FORCE_PWM_ABS_MAX 300       ///< PWM no table may need for its top point (counts, 34 %)
-// 45 N * 8.5 mm / 1.5 N*m * 885 = 225.7, plus 6 counts of friction. The controller clamps
-// every mode to it (scaled up only as far as the housing sensor shows the copper warmer),
-// so a table that under-reports force cannot lead past 45 N either.
+// 45 N * 8.5 mm / 1.5 N*m * 885 = 225.7, plus 2.3 counts of friction (the 0.45 N floor),
+// plus 4 counts (2 %, the force accuracy asked for) for a motor weaker than the datasheet's:
+// the simulated unit needs 230. The controller clamps every mode to it (scaled up only as
+// far as the housing sensor shows the copper warmer), so a table that under-reports force
+// cannot lead more than ~2 % past 45 N either; a unit's own table clamps tighter.
 #define FORCE_PWM_45N_NOMINAL 232 ///< PWM for 45 N on the reference build at 25 degC (counts)
 #define FORCE_PWM_45N_REF_dC 250  ///< temperature of FORCE_PWM_45N_NOMINAL (0.1 degC)
 #define FORCE_PWM_Q 8             ///< fractional bits of Q8 PWM values

@@ -9,9 +9,13 @@
 //   176.5 N at 100 % PWM, i.e. 199.4 mN per count; 45 N near 25 % PWM.
 // - Belt and rail pass the torque on without loss at stall; the force is the
 //   same along a parallel finger, so "1 cm from the fingertip" needs no lever.
-// - Friction of gearbox, belt and rail costs 6 counts (0.7 % of full drive)
-//   while moving and 9 counts (1.5x) to break away; so the force at stall is
-//   199.4 mN * (PWM - 6), and the paper's 0.45 N floor lies at ~8.3 counts.
+// - Friction of gearbox, belt and rail is the paper's 0.45 N force floor at
+//   the fingertip while moving (2.3 counts: 2, rounded down so the first
+//   segment does not under-drive) and 1.4x that to break away (0.63 N, 3.2
+//   counts: 4, rounded up so the kick does break away); so the force at stall
+//   is 199.4 mN * (PWM - 2). (An earlier table took the XL430's generic
+//   10 mN*m gear friction, 6 counts: 1.2 N, more than the whole floor, which
+//   left every grasp on the reference build ~0.75 N above its target.)
 // - Copper at 25 degC during the calibration.
 // - Jaw geometry: fully open (95 mm, the paper's travel) at Present Position
 //   200 on both servos, so the 3643-count travel of each finger stays inside
@@ -19,7 +23,7 @@
 #include "force_calib.h"
 
 #define DEF_MN_PER_COUNT_X10 1994 // 199.4 mN per PWM count, times 10
-#define DEF_PWM_RUNNING 6u
+#define DEF_PWM_RUNNING 2u
 #define DEF_FORCE(pwm) ((int32_t)((DEF_MN_PER_COUNT_X10 * ((pwm) - (int32_t)DEF_PWM_RUNNING)) / 10))
 #define DEF_POINT(pwm)                                                                             \
     {                                                                                              \
@@ -32,7 +36,7 @@ static const force_calib_t k_default = {
     .unit_id = 0u,
     .calib_id = 0u,
     .ref_temp_dC = 250,
-    .pwm_breakaway = 9u,
+    .pwm_breakaway = 4u,
     .pwm_running = DEF_PWM_RUNNING,
     .reserved = 0u,
     .pos_open_counts = {200, 200},

@@ -65,6 +65,7 @@ typedef enum {
     GRASP_EV_HOST_TIMEOUT = 4, ///< host silent; value = force held (mN)
     GRASP_EV_HOST_BACK = 5,    ///< host heard again; value = silence (ms)
     GRASP_EV_CALIB = 6,        ///< calibration in use; code = why stored one unused; value = id
+    GRASP_EV_MOVE = 7,         ///< move_to ended; code = OK / GRASP_BLOCKED; value = width (um)
 } grasp_event_type_t;
 
 /// Command identifiers (GRASP_EV_REFUSED value).

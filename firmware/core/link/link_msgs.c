@@ -35,6 +35,7 @@ _Static_assert((int)TFG_ERR_LINK_TXQ_FULL == 129, "TFG_ERR_LINK_TXQ_FULL renumbe
 _Static_assert((int)TFG_ERR_LINK_ARG == 130, "TFG_ERR_LINK_ARG renumbered");
 _Static_assert((int)TFG_ERR_LINK_DUPLICATE == 131, "TFG_ERR_LINK_DUPLICATE renumbered");
 _Static_assert((int)TFG_ERR_LINK_STALE == 132, "TFG_ERR_LINK_STALE renumbered");
+_Static_assert((int)TFG_ERR_LINK_UNSUPPORTED == 133, "TFG_ERR_LINK_UNSUPPORTED renumbered");
 _Static_assert((int)TFG_ERR_DEV_RESULT_FAIL == 201, "TFG_ERR_DEV_RESULT_FAIL renumbered");
 _Static_assert((int)TFG_ERR_DEV_INSTRUCTION == 202, "TFG_ERR_DEV_INSTRUCTION renumbered");
 _Static_assert((int)TFG_ERR_DEV_CRC == 203, "TFG_ERR_DEV_CRC renumbered");
@@ -45,6 +46,7 @@ _Static_assert((int)TFG_ERR_DEV_ACCESS == 207, "TFG_ERR_DEV_ACCESS renumbered");
 _Static_assert((int)TFG_ERR_DEV_ALERT == 210, "TFG_ERR_DEV_ALERT renumbered");
 _Static_assert((int)TFG_ERR_GRIP_FEEDBACK == 220, "TFG_ERR_GRIP_FEEDBACK renumbered");
 _Static_assert((int)TFG_ERR_GRIP_HOST_TIMEOUT == 221, "TFG_ERR_GRIP_HOST_TIMEOUT renumbered");
+_Static_assert((int)TFG_ERR_GRIP_FAULT_ACTIVE == 222, "TFG_ERR_GRIP_FAULT_ACTIVE renumbered");
 _Static_assert((int)TFG_ERR_LIMIT_FORCE == 300, "TFG_ERR_LIMIT_FORCE renumbered");
 _Static_assert((int)TFG_ERR_LIMIT_FORCE_FLOOR == 301, "TFG_ERR_LIMIT_FORCE_FLOOR renumbered");
 _Static_assert((int)TFG_ERR_LIMIT_WIDTH == 302, "TFG_ERR_LIMIT_WIDTH renumbered");
@@ -70,9 +72,14 @@ _Static_assert((int)TFG_ERR_CAL_RANGE == 503, "TFG_ERR_CAL_RANGE renumbered");
 _Static_assert((int)TFG_ERR_CAL_CORRUPT == 504, "TFG_ERR_CAL_CORRUPT renumbered");
 _Static_assert((int)TFG_ERR_CAL_MISSING == 505, "TFG_ERR_CAL_MISSING renumbered");
 _Static_assert((int)TFG_ERR_NVM_IO == 506, "TFG_ERR_NVM_IO renumbered");
+_Static_assert((int)TFG_ERR_CAL_STAGE_LENGTH == 507, "TFG_ERR_CAL_STAGE_LENGTH renumbered");
+_Static_assert((int)TFG_ERR_CAL_STAGE_CRC == 508, "TFG_ERR_CAL_STAGE_CRC renumbered");
+_Static_assert((int)TFG_ERR_CAL_STAGE_ID == 509, "TFG_ERR_CAL_STAGE_ID renumbered");
 _Static_assert((int)TFG_ERR_GRASP_STATE == 520, "TFG_ERR_GRASP_STATE renumbered");
 _Static_assert((int)TFG_ERR_GRASP_NOT_READY == 521, "TFG_ERR_GRASP_NOT_READY renumbered");
 _Static_assert((int)TFG_ERR_GRASP_ARG == 522, "TFG_ERR_GRASP_ARG renumbered");
+_Static_assert((int)TFG_ERR_GRASP_MODE == 523, "TFG_ERR_GRASP_MODE renumbered");
+_Static_assert((int)TFG_ERR_GRASP_BLOCKED == 524, "TFG_ERR_GRASP_BLOCKED renumbered");
 _Static_assert((int)TFG_ERR_ASSERT == 900, "TFG_ERR_ASSERT renumbered");
 
 static const link_msg_info_t link_msg_infos[LINK_N_MSGS] = {
@@ -95,7 +102,7 @@ static const link_msg_info_t link_msg_infos[LINK_N_MSGS] = {
     {"ping", LINK_MSG_PING, LINK_CLASS_COMMAND, LINK_DIR_TO_DEVICE, LINK_MSG_PONG, false, 4u, 4u, 0u},
     {"clear_faults", LINK_MSG_CLEAR_FAULTS, LINK_CLASS_COMMAND, LINK_DIR_TO_DEVICE, LINK_MSG_ACK, false, 4u, 4u, 0u},
     {"ack", LINK_MSG_ACK, LINK_CLASS_REPLY, LINK_DIR_TO_HOST, 0u, false, 9u, 9u, 0u},
-    {"hello_reply", LINK_MSG_HELLO_REPLY, LINK_CLASS_REPLY, LINK_DIR_TO_HOST, 0u, true, 41u, 320u, 0u},
+    {"hello_reply", LINK_MSG_HELLO_REPLY, LINK_CLASS_REPLY, LINK_DIR_TO_HOST, 0u, true, 45u, 320u, 0u},
     {"calib_chunk", LINK_MSG_CALIB_CHUNK, LINK_CLASS_REPLY, LINK_DIR_TO_HOST, 0u, false, 12u, 268u, 1u},
     {"pong", LINK_MSG_PONG, LINK_CLASS_REPLY, LINK_DIR_TO_HOST, 0u, false, 8u, 8u, 0u},
     {"event", LINK_MSG_EVENT, LINK_CLASS_EVENT, LINK_DIR_TO_HOST, 0u, false, 17u, 17u, 0u},
@@ -699,7 +706,7 @@ tfg_err_t link_ack_decode(link_ack_t *m, const uint8_t *buf, size_t n)
 
 tfg_err_t link_hello_reply_encode(const link_hello_reply_t *m, uint8_t *buf, size_t cap, size_t *n_out)
 {
-    size_t len = 41u;
+    size_t len = 45u;
     if (buf == NULL || n_out == NULL || cap < len) {
         return TFG_ERR_LINK_ARG;
     }
@@ -718,13 +725,14 @@ tfg_err_t link_hello_reply_encode(const link_hello_reply_t *m, uint8_t *buf, siz
     link_put_u32(&buf[33u], m->capabilities);
     link_put_u16(&buf[37u], m->max_payload);
     link_put_u16(&buf[39u], m->control_period_us);
+    link_put_u32(&buf[41u], m->uptime_ms);
     *n_out = len;
     return TFG_OK;
 }
 
 tfg_err_t link_hello_reply_decode(link_hello_reply_t *m, const uint8_t *buf, size_t n)
 {
-    if (n < 41u) {
+    if (n < 45u) {
         return TFG_ERR_LINK_PAYLOAD_SHORT;
     }
     if (n > 320u) {
@@ -745,6 +753,7 @@ tfg_err_t link_hello_reply_decode(link_hello_reply_t *m, const uint8_t *buf, siz
     m->capabilities = link_get_u32(&buf[33u]);
     m->max_payload = link_get_u16(&buf[37u]);
     m->control_period_us = link_get_u16(&buf[39u]);
+    m->uptime_ms = link_get_u32(&buf[41u]);
     return TFG_OK;
 }
 
@@ -1294,6 +1303,8 @@ const char *link_err_name(uint32_t code)
         return "LINK_DUPLICATE";
     case 132u:
         return "LINK_STALE";
+    case 133u:
+        return "LINK_UNSUPPORTED";
     case 201u:
         return "DEV_RESULT_FAIL";
     case 202u:
@@ -1314,6 +1325,8 @@ const char *link_err_name(uint32_t code)
         return "GRIP_FEEDBACK";
     case 221u:
         return "GRIP_HOST_TIMEOUT";
+    case 222u:
+        return "GRIP_FAULT_ACTIVE";
     case 300u:
         return "LIMIT_FORCE";
     case 301u:
@@ -1364,12 +1377,22 @@ const char *link_err_name(uint32_t code)
         return "CAL_MISSING";
     case 506u:
         return "NVM_IO";
+    case 507u:
+        return "CAL_STAGE_LENGTH";
+    case 508u:
+        return "CAL_STAGE_CRC";
+    case 509u:
+        return "CAL_STAGE_ID";
     case 520u:
         return "GRASP_STATE";
     case 521u:
         return "GRASP_NOT_READY";
     case 522u:
         return "GRASP_ARG";
+    case 523u:
+        return "GRASP_MODE";
+    case 524u:
+        return "GRASP_BLOCKED";
     case 900u:
         return "ASSERT";
     default:
@@ -1405,6 +1428,7 @@ bool link_err_known(uint32_t code)
     case 130u:
     case 131u:
     case 132u:
+    case 133u:
     case 201u:
     case 202u:
     case 203u:
@@ -1415,6 +1439,7 @@ bool link_err_known(uint32_t code)
     case 210u:
     case 220u:
     case 221u:
+    case 222u:
     case 300u:
     case 301u:
     case 302u:
@@ -1440,9 +1465,14 @@ bool link_err_known(uint32_t code)
     case 504u:
     case 505u:
     case 506u:
+    case 507u:
+    case 508u:
+    case 509u:
     case 520u:
     case 521u:
     case 522u:
+    case 523u:
+    case 524u:
     case 900u:
         return true;
     default:

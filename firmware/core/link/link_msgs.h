@@ -14,11 +14,11 @@
 #include "tfg_err.h"
 
 #define LINK_PROTO_VERSION 1u ///< protocol version in every frame header
-#define LINK_SCHEMA_HASH UINT32_C(0x9DF93E01) ///< SHA-256 of the schema's wire content, first 4 bytes LE
+#define LINK_SCHEMA_HASH UINT32_C(0xA8380B63) ///< SHA-256 of the schema's wire content, first 4 bytes LE
 #define LINK_MAX_PAYLOAD 320u ///< longest payload of any frame (bytes)
 #define LINK_CHUNK_BYTES 256u ///< data bytes per transfer chunk (bytes)
 #define LINK_N_MSGS 26u ///< messages in the schema (count)
-#define LINK_N_ERRS 64u ///< error codes in tfg_err.h (count)
+#define LINK_N_ERRS 71u ///< error codes in tfg_err.h (count)
 
 /// Message IDs (the second header byte).
 enum {
@@ -125,8 +125,9 @@ typedef enum {
     LINK_EVENT_KIND_LIMIT = 5, ///< a request was clamped; code = limit error, value = applied value
     LINK_EVENT_KIND_BASELINE_DONE = 6, ///< tactile baseline captured (code != 0: refused)
     LINK_EVENT_KIND_CALIB_COMMITTED = 7, ///< a calibration blob was stored; value = calib_id
+    LINK_EVENT_KIND_MOVE_DONE = 8, ///< a position move (move_to) ended; code = OK (arrived) or GRASP_BLOCKED (stopped short, pressing at most its ceiling); value = width_um
 } link_event_kind_t;
-#define LINK_EVENT_KIND_COUNT 8u ///< values defined (count)
+#define LINK_EVENT_KIND_COUNT 9u ///< values defined (count)
 /// True if v is a defined link_event_kind_t value.
 bool link_event_kind_valid(uint32_t v);
 
@@ -396,7 +397,7 @@ tfg_err_t link_ack_decode(link_ack_t *m, const uint8_t *buf, size_t n);
 /// hello_reply (0x41, reply, to host): Who the device is. Layout frozen across protocol versions
 /// (later versions only append). The host refuses to go on unless proto_version and schema_hash
 /// equal its own.
-#define LINK_HELLO_REPLY_MIN_LEN 41u ///< shortest payload (bytes)
+#define LINK_HELLO_REPLY_MIN_LEN 45u ///< shortest payload (bytes)
 #define LINK_HELLO_REPLY_MAX_LEN 320u ///< longest payload (bytes)
 #define LINK_HELLO_REPLY_UNIT_SERIAL_COUNT 12u ///< elements in unit_serial
 typedef struct {
@@ -413,6 +414,7 @@ typedef struct {
     uint32_t capabilities; ///< what this unit offers (LINK_CAPABILITY_* bits)
     uint16_t max_payload; ///< largest payload the device accepts (bytes)
     uint16_t control_period_us; ///< control loop period (us)
+    uint32_t uptime_ms; ///< time since the firmware started (wraps after 49 days); less than before a reconnect: it restarted (ms)
 } link_hello_reply_t;
 /// Encode *m into buf (cap bytes); *n_out = payload length. LINK_ARG if it does not fit.
 tfg_err_t link_hello_reply_encode(const link_hello_reply_t *m, uint8_t *buf, size_t cap, size_t *n_out);

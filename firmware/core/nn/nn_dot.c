@@ -107,12 +107,12 @@ static int32_t nn_dot1_c(const int8_t *x, int32_t x_zp, const int8_t *w, uint32_
 /// Rows whose sums are computed before they are requantized together (stack: 4 bytes each).
 #define NN_ROWS_CHUNK 32u
 
-// acc[r] = sum (x - x_zp) w_r for r < n: the SIMD loop four rows at a time.
-static void nn_dots(bool simd, const int8_t *x, int32_t x_zp, const int8_t *w, uint32_t k,
-                    uint32_t n, int32_t *acc)
+// The SIMD loop four rows at a time; the C loop where no word of 4 inputs exists (k < 4).
+void nn_dots(bool simd, const int8_t *x, int32_t x_zp, const int8_t *w, uint32_t k, uint32_t n,
+             int32_t *acc)
 {
     uint32_t r = 0;
-    if (simd) {
+    if (simd && k >= 4u) {
         // -x_zp is within int16 (-127..128), and so is any x - x_zp (-255..255).
         const uint32_t x_off = nn_dup16(-x_zp);
         const uint32_t k4 = k & ~3u;
@@ -170,6 +170,71 @@ __attribute__((noinline)) static void nn_requant_rows(const int32_t *acc, uint32
         bias += bias_step;
         mult += chan_step;
         shift += chan_step;
+    }
+    sat->hi += n_hi;
+    sat->lo += n_lo;
+}
+
+void nn_requant_channel(const int32_t *acc, uint32_t n, uint32_t acc_stride, uint32_t channel,
+                        const nn_rows_q_t *q, int8_t *y, nn_sat_t *sat)
+{
+    const int32_t bias = q->bias ? q->bias[channel] : 0;
+    const int32_t mult = q->multiplier ? q->multiplier[channel] : q->m;
+    const int32_t shift = q->multiplier ? q->shift[channel] : q->s;
+    const int32_t out_zp = q->out_zp;
+    const int32_t lo = q->act_min;
+    const int32_t hi = q->act_max;
+    uint32_t n_hi = 0u, n_lo = 0u;
+    if (shift >= 0 || q->fold != 0) {
+        // Rare (a multiplier >= 1, a folded term): the row requantization, one at a time.
+        const nn_rows_q_t one = {.bias = &bias,
+                                 .m = mult,
+                                 .s = shift,
+                                 .fold = q->fold,
+                                 .out_zp = out_zp,
+                                 .act_min = lo,
+                                 .act_max = hi};
+        for (uint32_t j = 0; j < n; j++) {
+            nn_requant_rows(acc + (size_t)j * acc_stride, 1u, 0u, &one, y + j, 1u, sat);
+        }
+        return;
+    }
+    // A right shift e: nn_requant_right_c's result r is within +-1.5 * 2^30, so r + out_zp
+    // cannot overflow, and the sign bits of 127 - v and v + 128 count the saturations
+    // without branches. For e <= 23 out_zp goes into the rounding constant (floor(q / 2^k)
+    // + zp = floor((q + zp 2^k) / 2^k), k = 31 + e; |zp 2^k| <= 2^61 keeps the sum within
+    // +-2^63), which frees a register for the loop.
+    const uint32_t e = (uint32_t)-shift;
+    const bool zp_in_c = e <= 23u;
+    const int64_t c = nn_requant_c(e) + (zp_in_c ? (int64_t)out_zp * ((int64_t)1 << (31u + e)) : 0);
+    const int32_t zp_after = zp_in_c ? 0 : out_zp;
+    const uint32_t e1 = e - 1u;
+    const int32_t *a = acc;
+    if (lo == INT8_MIN && hi == INT8_MAX && zp_in_c && acc_stride == 1u) {
+        // The convolutions' case, with the fewest live values (no spills on the M4).
+        for (uint32_t j = 0; j < n; j++) {
+            const int32_t v = nn_requant_right_c(nn_qadd32(a[j], bias), mult, c, e1);
+            n_hi += (uint32_t)(INT8_MAX - v) >> 31;
+            n_lo += (uint32_t)(v - INT8_MIN) >> 31;
+            y[j] = (int8_t)nn_sat8(v);
+        }
+    } else if (lo == INT8_MIN && hi == INT8_MAX) { // no activation beyond the int8 range
+        for (uint32_t j = 0; j < n; j++) {
+            const int32_t v = nn_requant_right_c(nn_qadd32(*a, bias), mult, c, e1) + zp_after;
+            a += acc_stride;
+            n_hi += (uint32_t)(INT8_MAX - v) >> 31;
+            n_lo += (uint32_t)(v - INT8_MIN) >> 31;
+            y[j] = (int8_t)nn_sat8(v);
+        }
+    } else {
+        for (uint32_t j = 0; j < n; j++) {
+            const int32_t v = nn_requant_right_c(nn_qadd32(*a, bias), mult, c, e1) + zp_after;
+            a += acc_stride;
+            n_hi += (uint32_t)(INT8_MAX - v) >> 31;
+            n_lo += (uint32_t)(v - INT8_MIN) >> 31;
+            const int32_t s8 = nn_sat8(v);
+            y[j] = (int8_t)(s8 < lo ? lo : s8 > hi ? hi : s8);
+        }
     }
     sat->hi += n_hi;
     sat->lo += n_lo;

@@ -38,6 +38,16 @@ bool nn_path_is_simd(nn_path_t path, bool *ok);
 void nn_rows_s8(bool simd, const int8_t *x, int32_t x_zp, const int8_t *w, uint32_t k,
                 uint32_t rows, const nn_rows_q_t *q, int8_t *y, uint32_t y_stride, nn_sat_t *sat);
 
+/// acc[r] = sum_{i<k} (x[i] - x_zp) * w[r * k + i] for r < n (no requantization).
+void nn_dots(bool simd, const int8_t *x, int32_t x_zp, const int8_t *w, uint32_t k, uint32_t n,
+             int32_t *acc);
+
+/// y[j] = output channel `channel` of q for the sum acc[j * acc_stride] - fold, j < n:
+/// one channel's constants for a run of positions (a convolution's output row order).
+/// Saturations added to sat (not NULL).
+void nn_requant_channel(const int32_t *acc, uint32_t n, uint32_t acc_stride, uint32_t channel,
+                        const nn_rows_q_t *q, int8_t *y, nn_sat_t *sat);
+
 /// clamp(y + out_zp, act_min, act_max) with values outside int8 counted in sat (not NULL).
 static inline int8_t nn_finish_s8(int32_t y, int32_t out_zp, int32_t act_min, int32_t act_max,
                                   nn_sat_t *sat)

@@ -57,6 +57,36 @@ static bool nn_term_ok(int32_t multiplier, int32_t shift)
     return multiplier >= 0 && shift >= -31 && shift <= 31;
 }
 
+// nn_add when no term shifts left (what add_params gives: the inputs' multipliers are at
+// most 1/2, shift <= 0; the output's below 1): the same requantizations with their
+// constants prepared once.
+static int32_t nn_add_term(int32_t x, int32_t m, int64_t c, uint32_t e1, bool e0)
+{
+    return e0 ? nn_srdhm_pos(x, m) : nn_requant_right_c(x, m, c, e1);
+}
+
+static void nn_add_right(const nn_add_t *p, const int8_t *a, const int8_t *b, int8_t *y,
+                         nn_sat_t *sat)
+{
+    const int32_t scale = (int32_t)1 << p->left_shift;
+    const int32_t a_zp = p->a_zp, b_zp = p->b_zp, out_zp = p->out_zp;
+    const int32_t a_m = p->a_multiplier, b_m = p->b_multiplier, o_m = p->out_multiplier;
+    const bool a_e0 = p->a_shift == 0, b_e0 = p->b_shift == 0;
+    const int64_t a_c = a_e0 ? 0 : nn_requant_c((uint32_t)-p->a_shift);
+    const int64_t b_c = b_e0 ? 0 : nn_requant_c((uint32_t)-p->b_shift);
+    const int64_t o_c = nn_requant_c((uint32_t)-p->out_shift);
+    const uint32_t a_e1 = a_e0 ? 0u : (uint32_t)-p->a_shift - 1u;
+    const uint32_t b_e1 = b_e0 ? 0u : (uint32_t)-p->b_shift - 1u;
+    const uint32_t o_e1 = (uint32_t)-p->out_shift - 1u;
+    const int32_t lo = p->act_min, hi = p->act_max;
+    for (uint32_t i = 0; i < p->size; i++) {
+        const int32_t sa = nn_add_term(((int32_t)a[i] - a_zp) * scale, a_m, a_c, a_e1, a_e0);
+        const int32_t sb = nn_add_term(((int32_t)b[i] - b_zp) * scale, b_m, b_c, b_e1, b_e0);
+        const int32_t v = nn_requant_right_c(nn_qadd32(sa, sb), o_m, o_c, o_e1);
+        y[i] = nn_finish_s8(v, out_zp, lo, hi, sat);
+    }
+}
+
 tfg_err_t nn_add(const nn_add_t *p, const int8_t *a, const int8_t *b, int8_t *y, nn_sat_t *sat)
 {
     if (!p || !a || !b || !y || !nn_zp_ok(p->a_zp) || !nn_zp_ok(p->b_zp) ||
@@ -67,6 +97,11 @@ tfg_err_t nn_add(const nn_add_t *p, const int8_t *a, const int8_t *b, int8_t *y,
     }
     const int32_t scale = (int32_t)1 << p->left_shift; // |x - zp| * scale <= 255 * 2^23
     nn_sat_t local = {0u, 0u};
+    if (p->a_shift <= 0 && p->b_shift <= 0 && p->out_shift < 0) {
+        nn_add_right(p, a, b, y, &local);
+        nn_sat_add(sat, &local);
+        return TFG_OK;
+    }
     for (uint32_t i = 0; i < p->size; i++) {
         const int32_t sa =
             nn_requant(((int32_t)a[i] - p->a_zp) * scale, p->a_multiplier, p->a_shift);

@@ -5,7 +5,8 @@
 //   real = (q - zero_point) * scale; weights int8 with zero point 0; bias int32;
 //   acc = sat32(bias + sum (x - x_zp) * (w - w_zp));
 //   y = clamp(requantize(acc, m, shift) + out_zp, act_min, act_max)
-// with the "double rounding" requantization (nn_requantize). ReLU is an
+// with the "double rounding" requantization (nn_requantize; the kernels compute
+// it as one equal rounding, nn_requant_right_c in nn_fixed.h). ReLU is an
 // act_min at the output zero point. Where TFLite overflows an int32 (a
 // multiplier >= 1 times a large acc, bias + dot, the add's inner sum) the
 // result saturates instead.
@@ -15,9 +16,10 @@
 // (SMLAD) used when the compiler targets a core with the DSP extension
 // (__ARM_FEATURE_DSP, e.g. Cortex-M4). NN_PATH_AUTO picks the fastest one
 // the build has; NN_PATH_SIMD on a core without DSP runs a portable C
-// emulation of the SIMD loop (for tests). Tensors are row-major int8; all
-// pointers must be valid for the sizes in the parameters; outputs must not
-// overlap inputs unless a kernel says so.
+// emulation of the SIMD loop (for tests). The SIMD conv2d takes four output
+// positions per pass (nn_pos4.h); a 1x1 conv2d runs one C loop on both paths.
+// Tensors are row-major int8; all pointers must be valid for the sizes in the
+// parameters; outputs must not overlap inputs unless a kernel says so.
 #ifndef NN_KERNELS_H
 #define NN_KERNELS_H
 

@@ -181,6 +181,11 @@ void tact_proc_frame(tact_proc_t *p, const tact_frame_t *f)
 
 tfg_err_t tact_proc_capture_baseline(tact_proc_t *p)
 {
+    return tact_proc_capture_baseline_n(p, 0u);
+}
+
+tfg_err_t tact_proc_capture_baseline_n(tact_proc_t *p, uint8_t n_frames)
+{
     if (p->bl.frozen) {
         return TFG_ERR_TACT_BASELINE_FROZEN;
     }
@@ -189,6 +194,9 @@ tfg_err_t tact_proc_capture_baseline(tact_proc_t *p)
             return TFG_ERR_TACT_NOT_AT_REST;
         }
     }
+    uint8_t n = n_frames == 0u ? p->cfg.baseline_n : n_frames;
+    n = n > TACT_BASELINE_MAX_N ? (uint8_t)TACT_BASELINE_MAX_N : (uint8_t)(n | 1u); // odd median
+    p->bl.n = n; // a capture in progress starts over (tact_baseline_start), so n may change
     return tact_baseline_start(&p->bl);
 }
 

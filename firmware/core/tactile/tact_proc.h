@@ -64,6 +64,10 @@ void tact_proc_frame(tact_proc_t *p, const tact_frame_t *f);
 /// Start a new baseline capture; refused while frozen or while a pad is in contact.
 tfg_err_t tact_proc_capture_baseline(tact_proc_t *p);
 
+/// Same, as the median of n_frames frames (even: one more, above TACT_BASELINE_MAX_N: the
+/// most); n_frames 0 means the configured baseline_n. Later captures use that count again.
+tfg_err_t tact_proc_capture_baseline_n(tact_proc_t *p, uint8_t n_frames);
+
 /// Freeze (grasp holding: never re-baseline) or unfreeze the baseline.
 void tact_proc_freeze_baseline(tact_proc_t *p, bool frozen);
 

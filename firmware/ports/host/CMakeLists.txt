@@ -13,4 +13,4 @@ add_library(tfg_nn SHARED nn_abi.c)
 target_link_libraries(tfg_nn PRIVATE tfg_core)
 
 # Host link (hal_link.h) and its lockstep ABI (tfg_fw_link.h, tfg.link.transport).
-target_sources(tfg_fw PRIVATE hal_host_link.c tfg_fw_link.c)
+target_sources(tfg_fw PRIVATE hal_host_link.c tfg_fw_link.c hal_host_sys.c)

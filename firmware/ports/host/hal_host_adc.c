@@ -84,6 +84,11 @@ uint64_t host_adc_next_event_ns(uint64_t now_ns)
     return t > now_ns ? t : now_ns;
 }
 
+uint64_t host_adc_done_ns(void)
+{
+    return g_running ? end_ns() : UINT64_MAX;
+}
+
 void host_adc_service(uint64_t now_ns)
 {
     if (!g_running) {

@@ -19,6 +19,7 @@ static ring_t rx_ring = {rx_mem, sizeof(rx_mem), 0u, 0u};
 static ring_t tx_ring = {tx_mem, sizeof(tx_mem), 0u, 0u};
 static bool attached;
 static uint32_t tx_refused;
+static uint32_t restart_kind;
 
 static size_t ring_put(ring_t *r, const uint8_t *bytes, size_t n)
 {
@@ -47,6 +48,17 @@ void host_link_reset(bool attach)
     tx_ring.head = tx_ring.count = 0u;
     attached = attach;
     tx_refused = 0u;
+    restart_kind = 0u;
+}
+
+void host_link_note_restart(uint32_t kind)
+{
+    restart_kind = kind;
+}
+
+uint32_t host_link_restart_request(void)
+{
+    return restart_kind;
 }
 
 size_t host_link_put(const uint8_t *bytes, size_t n)
@@ -88,4 +100,9 @@ size_t hal_link_rx_pending(void)
 bool hal_link_connected(void)
 {
     return attached;
+}
+
+hal_link_kind_t hal_link_kind(void)
+{
+    return HAL_LINK_SIM;
 }

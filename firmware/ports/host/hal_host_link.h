@@ -19,4 +19,10 @@ size_t host_link_take(uint8_t *buf, size_t max);
 /// Bytes hal_link_write could not accept, since reset (count).
 uint32_t host_link_tx_refused(void);
 
+/// Record a restart the firmware asked for (hal_sys_restart_t value); kept until reset.
+void host_link_note_restart(uint32_t kind);
+
+/// The last restart asked for since reset (hal_sys_restart_t value), 0 if none.
+uint32_t host_link_restart_request(void);
+
 #endif

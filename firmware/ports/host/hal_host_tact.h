@@ -3,7 +3,7 @@
 // a model of the 74HC595 chain / column mux and pad enables that says which
 // column of which pad is driven, and an ADC whose sequences take simulated
 // time and read each sample from a source at its exact sample instant.
-// Used by tfg_fw_tactile.c only.
+// Used by tfg_fw_tactile.c and lockstep.c only.
 #ifndef HAL_HOST_TACT_H
 #define HAL_HOST_TACT_H
 
@@ -28,10 +28,20 @@ void host_adc_reset(uint32_t conv_ns, host_adc_source_t source);
 /// Earliest future sample instant or sequence end after now_ns, or UINT64_MAX.
 uint64_t host_adc_next_event_ns(uint64_t now_ns);
 
+/// End of the running sequence (ns), or UINT64_MAX when none runs.
+uint64_t host_adc_done_ns(void);
+
 /// Latch every sample whose instant is at or before now_ns.
 void host_adc_service(uint64_t now_ns);
 
 /// Sequences started since reset (count).
 uint32_t host_adc_sequences(void);
+
+/// Main lockstep (lockstep.c), before fw_init: front-end models reset, the analog map to
+/// TFG_FW_TACT_REST_COUNTS (pads at rest), records cleared.
+void host_tact_main_reset(void);
+
+/// Main lockstep, after fw_init: record every frame as the tactile lockstep does.
+void host_tact_main_started(void);
 
 #endif

@@ -7,6 +7,7 @@
 
 #include "fw_main.h"
 #include "hal_host_link.h"
+#include "hal_host_tact.h"
 #include "hal_host_uart.h"
 #include "hal_time.h"
 #include "hal_uart.h"
@@ -35,7 +36,9 @@ void tfg_fw_start(const bus_app_cfg_t *cfg)
     host_uart_reset();
     host_link_reset(false); // a fresh start has no host attached (tfg_fw_link_put attaches)
     n_steps = 0;
+    host_tact_main_reset(); // the pads' front end, before tactile_app drives its pins
     fw_init(cfg, hal_time_us());
+    host_tact_main_started();
 }
 
 static uint64_t app_wakeup_ns(uint64_t now_ns)
@@ -54,7 +57,13 @@ uint64_t tfg_fw_next_event_ns(void)
     uint64_t now_ns = sim_clock_now_ns();
     uint64_t next = app_wakeup_ns(now_ns);
     uint64_t uart_next = host_uart_next_event_ns(now_ns);
-    return uart_next < next ? uart_next : next;
+    next = uart_next < next ? uart_next : next;
+    // A finished ADC sequence wakes the MCU (DMA interrupt). Its samples are latched then,
+    // from the analog map of that moment, which the simulator refreshes far more slowly
+    // than a line takes, so waking at every single sample would change nothing.
+    uint64_t adc_done = host_adc_done_ns();
+    adc_done = adc_done > now_ns ? adc_done : now_ns;
+    return adc_done < next ? adc_done : next;
 }
 
 void tfg_fw_advance_to(uint64_t t_ns)
@@ -79,6 +88,7 @@ void tfg_fw_advance_to(uint64_t t_ns)
         }
         sim_clock_set_ns(next);
         last_ns = next;
+        host_adc_service(next);
         fw_step(hal_time_us());
         n_steps++;
     }

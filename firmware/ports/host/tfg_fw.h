@@ -32,7 +32,8 @@ void tfg_fw_halt_until(uint64_t t_ns);
 /// Current simulated time (ns).
 uint64_t tfg_fw_now_ns(void);
 
-/// Next time the firmware wants to run: app deadline, byte landing or TX end (ns).
+/// Next time the firmware wants to run: app deadline, byte landing, TX end or tactile ADC
+/// sequence end (ns). The tactile pads' analog input: tfg_fw_tactile.h (tfg_fw_tact_set_map).
 uint64_t tfg_fw_next_event_ns(void);
 
 /// Take up to max bytes the firmware transmitted, with each stop-bit end time (ns); returns count.

@@ -28,3 +28,8 @@ uint32_t tfg_fw_link_tx_refused(void)
 {
     return host_link_tx_refused();
 }
+
+uint32_t tfg_fw_link_restart_request(void)
+{
+    return host_link_restart_request();
+}

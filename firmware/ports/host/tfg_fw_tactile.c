@@ -51,6 +51,8 @@ size_t tfg_fw_tact_sizeof(uint32_t which)
         return sizeof(tact_scan_stats_t);
     case TFG_FW_TACT_SIZE_RECORD:
         return sizeof(tfg_fw_tact_record_t);
+    case TFG_FW_TACT_SIZE_BRIDGE:
+        return sizeof(tactile_bridge_stats_t);
     default:
         return 0u;
     }
@@ -90,11 +92,9 @@ static void on_frame(const tact_frame_t *f, const tact_proc_t *p)
     g_rec_n++;
 }
 
-uint32_t tfg_fw_tact_start(const tactile_app_cfg_t *cfg, uint32_t conv_ns)
+static void reset_models(const tactile_app_cfg_t *cfg, uint32_t conv_ns)
 {
     g_cfg = cfg ? *cfg : tactile_app_default_cfg();
-    sim_clock_reset();
-    memset(g_map, 0, sizeof g_map);
     g_rec_head = 0u;
     g_rec_n = 0u;
     g_rec_lost = 0u;
@@ -102,6 +102,28 @@ uint32_t tfg_fw_tact_start(const tactile_app_cfg_t *cfg, uint32_t conv_ns)
     g_steps = 0u;
     host_gpio_reset(g_cfg.scan.col_drive, g_cfg.scan.cols);
     host_adc_reset(conv_ns ? conv_ns : TACT_DEFAULT_CONV_NS, map_source);
+}
+
+void host_tact_main_reset(void)
+{
+    reset_models(NULL, 0u); // fw_main starts tactile_app with the defaults
+    for (size_t pad = 0; pad < TACT_N_PADS; pad++) {
+        for (size_t k = 0; k < TACT_MAX_TAXELS_PER_PAD; k++) {
+            g_map[pad][k] = TFG_FW_TACT_REST_COUNTS;
+        }
+    }
+}
+
+void host_tact_main_started(void)
+{
+    tactile_app_set_frame_hook(on_frame); // after fw_init, which clears the app
+}
+
+uint32_t tfg_fw_tact_start(const tactile_app_cfg_t *cfg, uint32_t conv_ns)
+{
+    sim_clock_reset();
+    memset(g_map, 0, sizeof g_map);
+    reset_models(cfg, conv_ns);
     uint32_t err = (uint32_t)tactile_app_init(&g_cfg, hal_time_us());
     tactile_app_set_frame_hook(on_frame); // after init, which clears the app
     return err;
@@ -202,4 +224,19 @@ uint64_t tfg_fw_tact_steps(void)
 uint32_t tfg_fw_tact_glitches(void)
 {
     return host_gpio_glitches();
+}
+
+bool tfg_fw_tact_faults(uint8_t pad, tact_pad_faults_t *out)
+{
+    const tact_pad_faults_t *f = tact_proc_faults(tactile_app_proc(), pad);
+    if (f == NULL) {
+        return false;
+    }
+    *out = *f;
+    return true;
+}
+
+void tfg_fw_tact_bridge_stats(tactile_bridge_stats_t *out)
+{
+    tactile_bridge_stats(out);
 }

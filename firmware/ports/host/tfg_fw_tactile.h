@@ -5,6 +5,11 @@
 // goes (fast), or as a callback asked at every sample instant (exact).
 // The tactile lockstep owns the simulated clock while it runs: use it on its
 // own (tfg_fw_tact_start resets the clock), not interleaved with tfg_fw_advance_to.
+//
+// The whole firmware (tfg_fw_start / tfg_fw_advance_to) scans the same front-end
+// model: after tfg_fw_start the maps hold TFG_FW_TACT_REST_COUNTS (pads at rest),
+// tfg_fw_tact_set_map changes what they read from then on, frame records and the
+// accessors below (records, last frame, processed, faults, bridge) work as well.
 // Keep flat (ctypes mirrors it); bump TFG_FW_TACT_ABI_VERSION on any change.
 #ifndef TFG_FW_TACTILE_H
 #define TFG_FW_TACTILE_H
@@ -17,8 +22,10 @@
 #include "tactile/tact_proc.h"
 #include "tactile/tact_scan.h"
 #include "tactile_app.h"
+#include "tactile_bridge.h"
 
-#define TFG_FW_TACT_ABI_VERSION 1u ///< version of this C ABI (integer)
+#define TFG_FW_TACT_ABI_VERSION 2u  ///< version of this C ABI (integer)
+#define TFG_FW_TACT_REST_COUNTS 40u ///< what every taxel reads after tfg_fw_start (counts)
 
 /// Sizes of the structures ctypes mirrors, to refuse a stale binding.
 typedef enum {
@@ -31,6 +38,7 @@ typedef enum {
     TFG_FW_TACT_SIZE_PROC = 6,       ///< sizeof(tact_proc_t)
     TFG_FW_TACT_SIZE_SCAN_STATS = 7, ///< sizeof(tact_scan_stats_t)
     TFG_FW_TACT_SIZE_RECORD = 8,     ///< sizeof(tfg_fw_tact_record_t)
+    TFG_FW_TACT_SIZE_BRIDGE = 9,     ///< sizeof(tactile_bridge_stats_t)
 } tfg_fw_tact_size_t;
 
 /// Per-frame record kept for the simulator (header and features of both pads).
@@ -87,5 +95,11 @@ uint64_t tfg_fw_tact_steps(void);
 
 /// Pin-level glitches seen by the front-end model: both pads enabled, two columns on (count).
 uint32_t tfg_fw_tact_glitches(void);
+
+/// Copy pad's reported faults from tactile_app's chain; false if pad is out of range.
+bool tfg_fw_tact_faults(uint8_t pad, tact_pad_faults_t *out);
+
+/// Copy the tactile bridge's counters (whole firmware only: tfg_fw_start).
+void tfg_fw_tact_bridge_stats(tactile_bridge_stats_t *out);
 
 #endif

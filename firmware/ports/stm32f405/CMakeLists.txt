@@ -6,10 +6,14 @@
 #                (semihosting SYS_EXIT), for the QEMU smoke tests
 option(TFG_SEMIHOSTING "Console also on semihosting (guarded: harmless without a debugger)" ON)
 option(TFG_QEMU_EXIT "Also build tfg_fw_qemu.elf, the self-ending QEMU test image" ON)
-# Host link over USB CDC-ACM on OTG FS (usb_otgfs_stm32.c, stack in core/usb). Hardware
-# only: QEMU's netduinoplus2 has no OTG FS model. A board without native USB would
-# carry the link on a USART instead (planned TFG_LINK_UART option, not written yet).
-option(TFG_USB "USB CDC-ACM device on OTG FS (PA11/PA12)" ON)
+# Host link transport: usb = CDC-ACM device on OTG FS (usb_otgfs_stm32.c, stack in core/usb;
+# QEMU's netduinoplus2 has no OTG FS model, where USB stays off: no 48 MHz clock on HSI),
+# uart = USART3 PB10/PB11 at 1 Mbit/s with the same framing, none = no link.
+set(TFG_LINK usb CACHE STRING "Host link transport: usb, uart or none")
+set_property(CACHE TFG_LINK PROPERTY STRINGS usb uart none)
+if(NOT TFG_LINK MATCHES "^(usb|uart|none)$")
+  message(FATAL_ERROR "TFG_LINK must be usb, uart or none (got '${TFG_LINK}')")
+endif()
 set(TFG_FLASH_BUDGET_KB 256 CACHE STRING "Flash budget: text + rodata + data image (KB)")
 set(TFG_RAM_BUDGET_KB 96 CACHE STRING "SRAM budget: stack reserve + data + bss + noinit (KB)")
 
@@ -27,11 +31,14 @@ add_library(tfg_port_stm32 OBJECT
   hal_time_stm32.c hal_uart_stm32.c debug_uart.c hal_console_stm32.c hal_nvm_stm32.c
   board.c main.c)
 target_sources(tfg_port_stm32 PRIVATE hal_adc_stm32.c hal_gpio_stm32.c)
-if(TFG_USB)
-  target_sources(tfg_port_stm32 PRIVATE usb_otgfs_stm32.c)
+target_sources(tfg_port_stm32 PRIVATE hal_sys_stm32.c)
+if(TFG_LINK STREQUAL "usb")
+  target_sources(tfg_port_stm32 PRIVATE usb_otgfs_stm32.c hal_link_usb_stm32.c)
+elseif(TFG_LINK STREQUAL "uart")
+  target_sources(tfg_port_stm32 PRIVATE hal_link_uart_stm32.c)
+else()
+  target_sources(tfg_port_stm32 PRIVATE hal_link_none.c)
 endif()
-# No host link yet (USB CDC-ACM pending): hal_link_none.c says "not connected".
-target_sources(tfg_port_stm32 PRIVATE hal_link_none.c)
 target_include_directories(tfg_port_stm32 PUBLIC ${port_dir})
 target_link_libraries(tfg_port_stm32 PUBLIC tfg_app tfg_core)
 
@@ -108,6 +115,18 @@ if(TFG_QEMU_EXIT)
             --expect ${banner_re} --expect "selftest: PASS" --reject "FAULT"
             --channels semihost,usart2 --expect-exit --icount --timeout 10)
   set_tests_properties(stm32_selftest_passes_in_qemu PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 30)
+  # The link's start-up never hangs the board: in QEMU (no 48 MHz clock, no OTG FS model)
+  # USB stays off and the self-test still runs to its end.
+  set(link_re_usb "link: USB off")
+  set(link_re_uart "link: UART USART3")
+  set(link_re_none "link: none")
+  add_test(NAME stm32_link_start_does_not_block_boot_in_qemu
+    COMMAND ${Python3_EXECUTABLE} ${port_dir}/qemu_smoke.py
+            --qemu ${TFG_QEMU_SYSTEM_ARM} --elf $<TARGET_FILE:tfg_fw_qemu>
+            --expect ${link_re_${TFG_LINK}} --expect "selftest: PASS" --reject "FAULT"
+            --channels semihost,usart2 --expect-exit --icount --timeout 10)
+  set_tests_properties(stm32_link_start_does_not_block_boot_in_qemu PROPERTIES
+                       SKIP_RETURN_CODE 77 TIMEOUT 30)
 endif()
 
 # int8 kernel benchmark image (firmware/bench/stm32): tfg_nn_bench.elf

@@ -10,6 +10,7 @@
 #include "hal_console.h"
 #include "hal_time.h"
 #include "hal_uart.h"
+#include "port_link.h"
 #include "port_time.h"
 #include "port_uart.h"
 #include "semihost.h"
@@ -84,6 +85,8 @@ void board_init(void)
     text_str(&t, " bit/s, semihosting host: ");
     text_str(&t, semihost_present() ? "yes" : "no");
     hal_console_line(line);
+
+    hal_console_line(port_link_init()); // USB (or the UART fallback) for the host link
 }
 
 void board_sleep_until(uint32_t wake_us)

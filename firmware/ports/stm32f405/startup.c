@@ -7,6 +7,7 @@
 
 #include "clock.h"
 #include "fault.h"
+#include "hal_sys_stm32.h"
 #include "isr.h"
 #include "startup.h"
 #include "stm32f405_regs.h"
@@ -85,6 +86,7 @@ void isr_default(void)
 
 void isr_reset(void)
 {
+    hal_sys_boot_check(); // a restart into the ROM bootloader leaves from here
     // FPU first: with -mfloat-abi=hard the compiler may use s-registers anywhere.
     SCB_CPACR |= SCB_CPACR_CP10_CP11_FULL;
     __asm volatile("dsb\n isb" ::: "memory");

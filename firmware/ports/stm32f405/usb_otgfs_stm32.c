@@ -4,6 +4,7 @@
 // as usb_dcd.h promises, so a TX FIFO only ever holds one packet.
 #include "usb_otgfs_stm32.h"
 
+#include "board_wake.h"
 #include "clock.h"
 #include "gpio.h"
 #include "isr.h"
@@ -314,6 +315,7 @@ static void otg_in_endpoints(uint32_t bits)
 
 void isr_otg_fs(void)
 {
+    board_wake_signal(); // bytes in or room out: the superloop must not sleep past them
     uint32_t sts = OTG_GINTSTS & OTG_GINTMSK;
     if ((sts & GINT_USBRST) != 0u) {
         OTG_GINTSTS = GINT_USBRST;

@@ -314,6 +314,50 @@ static void test_stale_feedback_turns_into_a_fault(void **state)
     assert_true(fake_goal[0] > 0); // still squeezing with what it had
 }
 
+static bool pop_move_event(uint16_t *code)
+{
+    grasp_event_t ev;
+    bool found = false;
+    while (grip_app_pop_event(&ev)) {
+        if (ev.type == GRASP_EV_MOVE) {
+            *code = ev.code;
+            found = true;
+        }
+    }
+    return found;
+}
+
+static void test_position_mode_refuses_force_commands_and_reports_a_blocked_move(void **state)
+{
+    (void)state;
+    grip_app_init(now, 1000u);
+    cycle(3000); // jaw ~16.8 mm, and it never moves: something is in the way
+    assert_int_equal(grip_app_move_to(now, 10000, 5000, 2000), TFG_ERR_GRASP_MODE);
+    assert_int_equal(grip_app_set_mode(now, 7u), TFG_ERR_GRASP_ARG);
+    assert_int_equal(grip_app_set_mode(now, GRIP_MODE_POSITION), TFG_OK);
+    assert_int_equal(grip_app_grasp(now, 5000, 0, 0, 0), TFG_ERR_GRASP_MODE);
+    assert_int_equal(grip_app_release(now, 0, 0), TFG_ERR_GRASP_MODE);
+    assert_int_equal(grip_app_move_to(now, 10000, 5000, 2000), TFG_OK);
+    for (unsigned i = 0u; i < 1500u; i++) {
+        cycle(3000);
+        grip_app_host_alive(now);
+    }
+    uint16_t code = 0u;
+    assert_true(pop_move_event(&code));
+    assert_int_equal(code, TFG_ERR_GRASP_BLOCKED);
+    grip_pos_status_t ps;
+    grip_app_pos_status(&ps);
+    assert_int_equal(ps.mode, GRIP_MODE_POSITION);
+    assert_int_equal(ps.move_state, POS_BLOCKED);
+    int32_t cap = force_calib_pwm_q8(force_calib_default(), 2000) >> 8;
+    assert_true(fake_goal[0] > 0 && fake_goal[0] <= cap); // holding, at most the ceiling
+    assert_true(fake_goal[1] > 0 && fake_goal[1] <= cap);
+    assert_int_equal(grip_app_set_mode(now, GRIP_MODE_FORCE), TFG_OK); // ends the move
+    cycle(3000);
+    assert_int_equal(fake_goal[0], 0);
+    assert_int_equal(fake_goal[1], 0);
+}
+
 static void test_configuration_changes_only_while_idle(void **state)
 {
     (void)state;
@@ -346,6 +390,7 @@ int main(void)
         T(test_ticks_follow_bus_cycles_with_a_fallback),
         T(test_stale_feedback_turns_into_a_fault),
         T(test_configuration_changes_only_while_idle),
+        T(test_position_mode_refuses_force_commands_and_reports_a_blocked_move),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

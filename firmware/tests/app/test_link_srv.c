@@ -10,6 +10,7 @@
 #include <cmocka.h>
 
 #include "link/link_codec.h"
+#include "link/link_crc32.h"
 #include "link_srv.h"
 
 // -- fake grip --------------------------------------------------------------------------------
@@ -91,8 +92,86 @@ static void f_identify(link_hello_reply_t *out)
     out->calib_id = 99;
 }
 
-static const link_srv_ops_t ops = {f_grasp, f_set_force, f_release,   f_stop,    f_alive,
-                                   f_state, f_sample,    f_pop_event, f_identify};
+// Position mode, calibration store, restart and faults of the fake.
+static uint8_t grip_mode;
+static uint32_t grip_faults;
+static int n_move, n_calib_put, n_reboot, n_boot;
+static int32_t last_width, last_move_ceiling;
+static uint8_t calib_store[LINK_SRV_CALIB_MAX_BYTES];
+static uint16_t calib_len;
+static uint32_t calib_stored_id;
+static tfg_err_t calib_rc;
+
+static tfg_err_t f_move_to(uint32_t t, int32_t w, int32_t v, int32_t c)
+{
+    (void)t;
+    (void)v;
+    n_move++;
+    last_width = w;
+    last_move_ceiling = c;
+    return TFG_OK;
+}
+
+static uint16_t f_calib_get(uint8_t *out, uint32_t *id)
+{
+    memcpy(out, calib_store, calib_len);
+    *id = calib_stored_id;
+    return calib_len;
+}
+
+static tfg_err_t f_calib_put(uint32_t t, const uint8_t *rec, uint16_t n, uint32_t id)
+{
+    (void)t;
+    n_calib_put++;
+    if (calib_rc != TFG_OK) {
+        return calib_rc;
+    }
+    memcpy(calib_store, rec, n);
+    calib_len = n;
+    calib_stored_id = id;
+    return TFG_OK;
+}
+
+static tfg_err_t f_reboot(uint32_t t, bool boot)
+{
+    (void)t;
+    n_reboot += !boot;
+    n_boot += boot;
+    return TFG_OK;
+}
+
+static void f_sample_full(link_state_t *out)
+{
+    f_sample(out);
+    out->mode = grip_mode;
+    out->fault_flags = grip_faults;
+}
+
+static const link_srv_ops_t ops = {
+    .grasp = f_grasp,
+    .set_force = f_set_force,
+    .release = f_release,
+    .stop = f_stop,
+    .host_alive = f_alive,
+    .grasp_state = f_state,
+    .sample = f_sample_full,
+    .pop_event = f_pop_event,
+    .identify = f_identify,
+    .move_to = f_move_to,
+    .calib_get = f_calib_get,
+    .calib_put = f_calib_put,
+    .reboot = f_reboot,
+};
+
+// A grip with only the basics: the newer commands are refused, never crash.
+static const link_srv_ops_t basic_ops = {
+    .grasp = f_grasp,
+    .set_force = f_set_force,
+    .release = f_release,
+    .stop = f_stop,
+    .grasp_state = f_state,
+    .sample = f_sample,
+};
 
 // -- host side ---------------------------------------------------------------------------------
 static link_srv_t srv;
@@ -118,6 +197,12 @@ static int setup(void **state)
     grip_ceiling = 45000;
     grip_rc = TFG_OK;
     events_left = 0;
+    grip_mode = LINK_MODE_FORCE;
+    grip_faults = 0u;
+    n_move = n_calib_put = n_reboot = n_boot = 0;
+    calib_len = 0u;
+    calib_stored_id = 0u;
+    calib_rc = TFG_OK;
     host_seq = 0;
     n_got = 0;
     link_srv_init(&srv, &ops);
@@ -330,6 +415,40 @@ static void test_duplicate_command_gets_the_same_ack_and_runs_once(void **state)
     assert_int_equal(srv.st.dup, 1);
 }
 
+// A host that lost the port re-sends its last command after a new hello (same numbering): the
+// command's first answer comes back, and the grip does not run it again.
+static void test_a_command_resent_after_a_hello_gets_its_first_answer_and_runs_once(void **state)
+{
+    (void)state;
+    link_msg_t m = grasp_msg(5000, 0);
+    uint8_t payload[LINK_MAX_PAYLOAD];
+    size_t n = 0u;
+    assert_int_equal(link_msg_encode(&m, payload, sizeof(payload), &n), TFG_OK);
+    link_msg_t h;
+    memset(&h, 0, sizeof(h));
+    h.id = LINK_MSG_HELLO;
+    h.u.hello.proto_version = LINK_PROTO_VERSION;
+    (void)send_msg(&h); // seq 0, SYNC: the session starts
+    uint8_t wire[LINK_FRAME_MAX_WIRE];
+    size_t len = frame_raw(LINK_MSG_GRASP, 1u, payload, n, wire);
+    assert_int_equal(link_srv_rx(&srv, wire, len, 0u), len);
+    uint8_t hp[LINK_MAX_PAYLOAD];
+    size_t hn = 0u;
+    assert_int_equal(link_msg_encode(&h, hp, sizeof(hp), &hn), TFG_OK);
+    uint8_t hw[LINK_FRAME_MAX_WIRE];
+    size_t hlen = frame_raw(LINK_MSG_HELLO, 2u, hp, hn, hw); // no SYNC: the session goes on
+    assert_int_equal(link_srv_rx(&srv, hw, hlen, 0u), hlen);
+    assert_int_equal(link_srv_rx(&srv, hw, hlen, 0u), hlen); // a repeated hello: answered again
+    assert_int_equal(link_srv_rx(&srv, wire, len, 0u), len); // the grasp, re-sent
+    drain();
+    assert_int_equal(n_grasp, 1);
+    assert_int_equal(count_id(LINK_MSG_HELLO_REPLY), 3);
+    assert_int_equal(count_id(LINK_MSG_ACK), 2);
+    assert_int_equal(got[1].id, LINK_MSG_ACK);
+    assert_int_equal(got[n_got - 1].id, LINK_MSG_ACK);
+    assert_memory_equal(got[1].payload, got[n_got - 1].payload, LINK_ACK_LEN); // first answer
+}
+
 static void test_ping_is_answered_with_its_nonce(void **state)
 {
     (void)state;
@@ -344,13 +463,21 @@ static void test_ping_is_answered_with_its_nonce(void **state)
     assert_int_equal(p.rx_t_us, 1000u);
 }
 
-static void test_unimplemented_command_is_refused(void **state)
+static void test_commands_a_grip_does_not_offer_are_refused_as_unsupported(void **state)
 {
     (void)state;
+    link_srv_init(&srv, &basic_ops);
     link_msg_t m = {.id = LINK_MSG_REBOOT};
     m.u.reboot.magic = 0x52424F54u;
     send_msg(&m);
-    assert_int_equal(last_ack().err, TFG_ERR_LINK_UNKNOWN_MSG);
+    assert_int_equal(last_ack().err, TFG_ERR_LINK_UNSUPPORTED);
+    link_msg_t g = {.id = LINK_MSG_CALIB_GET};
+    send_msg(&g);
+    assert_int_equal(last_ack().err, TFG_ERR_LINK_UNSUPPORTED);
+    link_msg_t mv = {.id = LINK_MSG_MOVE_TO};
+    mv.u.move_to.width_um = 1000u;
+    send_msg(&mv);
+    assert_int_equal(last_ack().err, TFG_ERR_GRASP_MODE);
 }
 
 static void test_set_mode_refused_outside_idle_and_for_other_modes(void **state)
@@ -457,6 +584,199 @@ static void test_events_leave_a_slot_for_replies(void **state)
     assert_int_equal(count_id(LINK_MSG_EVENT), LINK_TXQ_PRIO_SLOTS - 1u);
 }
 
+static void test_move_to_is_refused_outside_position_mode_with_the_mode(void **state)
+{
+    (void)state;
+    link_msg_t m = {.id = LINK_MSG_MOVE_TO};
+    m.u.move_to.width_um = 40000u;
+    send_msg(&m);
+    link_ack_t a = last_ack();
+    assert_int_equal(a.err, TFG_ERR_GRASP_MODE);
+    assert_int_equal(a.detail, LINK_MODE_FORCE);
+    assert_int_equal(n_move, 0);
+    grip_mode = LINK_MODE_POSITION;
+    send_msg(&m);
+    assert_int_equal(last_ack().err, TFG_OK);
+    assert_int_equal(n_move, 1);
+    assert_int_equal(last_width, 40000);
+    assert_int_equal(last_move_ceiling, LINK_SRV_HARD_CEILING_mN); // 0 = the hard ceiling
+}
+
+static void test_move_to_ceiling_above_hard_ceiling_is_refused(void **state)
+{
+    (void)state;
+    grip_mode = LINK_MODE_POSITION;
+    link_msg_t m = {.id = LINK_MSG_MOVE_TO};
+    m.u.move_to.ceiling_mN = LINK_SRV_HARD_CEILING_mN + 1;
+    send_msg(&m);
+    link_ack_t a = last_ack();
+    assert_int_equal(a.err, TFG_ERR_LIMIT_FORCE);
+    assert_int_equal(a.detail, LINK_SRV_HARD_CEILING_mN);
+    assert_int_equal(n_move, 0);
+}
+
+static uint8_t blob[300];
+
+static void fill_blob(void)
+{
+    for (size_t i = 0u; i < sizeof(blob); i++) {
+        blob[i] = (uint8_t)(i * 7u + 3u);
+    }
+}
+
+static link_ack_t put_chunk(uint16_t total, uint16_t offset, uint16_t n)
+{
+    link_msg_t m = {.id = LINK_MSG_CALIB_PUT};
+    m.u.calib_put.total_len = total;
+    m.u.calib_put.offset = offset;
+    m.u.calib_put.n_data = n;
+    memcpy(m.u.calib_put.data, &blob[offset], n);
+    send_msg(&m);
+    return last_ack();
+}
+
+static link_ack_t commit(uint16_t total, uint32_t crc, uint32_t id)
+{
+    link_msg_t m = {.id = LINK_MSG_CALIB_COMMIT};
+    m.u.calib_commit.total_len = total;
+    m.u.calib_commit.blob_crc32 = crc;
+    m.u.calib_commit.calib_id = id;
+    send_msg(&m);
+    return last_ack();
+}
+
+static void test_calib_put_in_chunks_then_commit_stores_the_blob(void **state)
+{
+    (void)state;
+    fill_blob();
+    link_ack_t a = put_chunk(300u, 0u, 256u);
+    assert_int_equal(a.err, TFG_OK);
+    assert_int_equal(a.detail, 256); // bytes staged so far
+    assert_int_equal(put_chunk(300u, 256u, 44u).err, TFG_OK);
+    assert_int_equal(n_calib_put, 0); // nothing is stored before the commit
+    assert_int_equal(commit(300u, link_crc32(0u, blob, 300u), 77u).err, TFG_OK);
+    assert_int_equal(n_calib_put, 1);
+    assert_int_equal(calib_len, 300u);
+    assert_memory_equal(calib_store, blob, 300u);
+    assert_int_equal(calib_stored_id, 77u);
+}
+
+static void test_calib_commit_with_a_wrong_crc_is_refused_and_stores_nothing(void **state)
+{
+    (void)state;
+    fill_blob();
+    put_chunk(100u, 0u, 100u);
+    link_ack_t a = commit(100u, link_crc32(0u, blob, 100u) ^ 1u, 5u);
+    assert_int_equal(a.err, TFG_ERR_CAL_STAGE_CRC);
+    assert_int_equal(n_calib_put, 0);
+    // The staging is spent: a second commit has nothing to store.
+    assert_int_equal(commit(100u, link_crc32(0u, blob, 100u), 5u).err, TFG_ERR_CAL_STAGE_LENGTH);
+}
+
+static void test_calib_chunks_out_of_order_or_short_are_refused_with_the_offset(void **state)
+{
+    (void)state;
+    fill_blob();
+    put_chunk(300u, 0u, 100u);
+    link_ack_t a = put_chunk(300u, 200u, 50u); // a gap: 100..199 never came
+    assert_int_equal(a.err, TFG_ERR_CAL_STAGE_LENGTH);
+    assert_int_equal(a.detail, 100); // the offset the device expects next
+    a = commit(300u, link_crc32(0u, blob, 300u), 1u);
+    assert_int_equal(a.err, TFG_ERR_CAL_STAGE_LENGTH);
+    assert_int_equal(a.detail, 100); // staged bytes
+    assert_int_equal(n_calib_put, 0);
+}
+
+static void test_calib_chunk_beyond_its_blob_or_the_buffer_is_refused(void **state)
+{
+    (void)state;
+    fill_blob();
+    assert_int_equal(put_chunk(50u, 0u, 60u).err, TFG_ERR_LINK_FIELD_RANGE);
+    link_ack_t a = put_chunk(LINK_SRV_CALIB_MAX_BYTES + 1u, 0u, 10u);
+    assert_int_equal(a.err, TFG_ERR_CAL_STAGE_LENGTH);
+    assert_int_equal(a.detail, LINK_SRV_CALIB_MAX_BYTES);
+}
+
+static void test_calib_refused_by_the_grip_travels_in_the_ack(void **state)
+{
+    (void)state;
+    fill_blob();
+    calib_rc = TFG_ERR_CAL_UNIT;
+    put_chunk(40u, 0u, 40u);
+    assert_int_equal(commit(40u, link_crc32(0u, blob, 40u), 1u).err, TFG_ERR_CAL_UNIT);
+}
+
+static link_calib_chunk_t get_chunk(uint16_t offset)
+{
+    link_msg_t m = {.id = LINK_MSG_CALIB_GET};
+    m.u.calib_get.offset = offset;
+    send_msg(&m);
+    drain();
+    link_calib_chunk_t c;
+    memset(&c, 0, sizeof(c));
+    assert_int_equal(got[n_got - 1].id, LINK_MSG_CALIB_CHUNK);
+    assert_int_equal(link_calib_chunk_decode(&c, got[n_got - 1].payload, got[n_got - 1].n), TFG_OK);
+    return c;
+}
+
+static void test_calib_get_reads_the_record_in_chunks_with_its_crc(void **state)
+{
+    (void)state;
+    fill_blob();
+    memcpy(calib_store, blob, 300u);
+    calib_len = 300u;
+    calib_stored_id = 42u;
+    link_calib_chunk_t c = get_chunk(0u);
+    assert_int_equal(c.total_len, 300u);
+    assert_int_equal(c.calib_id, 42u);
+    assert_int_equal(c.n_data, LINK_CALIB_CHUNK_DATA_MAX);
+    assert_int_equal(c.blob_crc32, link_crc32(0u, blob, 300u));
+    assert_memory_equal(c.data, blob, c.n_data);
+    c = get_chunk(256u);
+    assert_int_equal(c.n_data, 44u);
+    assert_memory_equal(c.data, &blob[256], 44u);
+    c = get_chunk(300u);
+    assert_int_equal(c.n_data, 0u); // past the end: empty
+}
+
+static void test_reboot_needs_its_magic_and_reaches_the_grip(void **state)
+{
+    (void)state;
+    link_msg_t m = {.id = LINK_MSG_REBOOT};
+    m.u.reboot.magic = 0x52424F54u;
+    uint8_t p[4];
+    link_put_u32(p, 0x52424F55u); // one off: a stray frame
+    uint8_t wire[LINK_FRAME_MAX_WIRE];
+    size_t len = frame_raw(LINK_MSG_REBOOT, host_seq++, p, sizeof(p), wire);
+    assert_int_equal(link_srv_rx(&srv, wire, len, 0u), len);
+    assert_int_equal(last_ack().err, TFG_ERR_LINK_FIELD_RANGE);
+    assert_int_equal(n_reboot, 0);
+    send_msg(&m);
+    assert_int_equal(last_ack().err, TFG_OK);
+    assert_int_equal(n_reboot, 1);
+    link_msg_t b = {.id = LINK_MSG_BOOTLOADER};
+    b.u.bootloader.magic = 0x44465521u;
+    send_msg(&b);
+    assert_int_equal(last_ack().err, TFG_OK);
+    assert_int_equal(n_boot, 1);
+    assert_int_equal(n_reboot, 1);
+}
+
+static void test_clear_faults_is_refused_while_their_cause_is_present(void **state)
+{
+    (void)state;
+    grip_faults = LINK_FAULT_BUS | LINK_FAULT_OVERHEAT;
+    link_msg_t m = {.id = LINK_MSG_CLEAR_FAULTS};
+    m.u.clear_faults.fault_mask = LINK_FAULT_BUS | LINK_FAULT_LINK_TIMEOUT;
+    send_msg(&m);
+    link_ack_t a = last_ack();
+    assert_int_equal(a.err, TFG_ERR_GRIP_FAULT_ACTIVE);
+    assert_int_equal(a.detail, LINK_FAULT_BUS);
+    grip_faults = LINK_FAULT_OVERHEAT; // the bus came back
+    send_msg(&m);
+    assert_int_equal(last_ack().err, TFG_OK);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -469,13 +789,28 @@ int main(void)
         cmocka_unit_test_setup(test_set_force_above_present_ceiling_is_refused, setup),
         cmocka_unit_test_setup(test_grip_refusal_travels_in_the_ack, setup),
         cmocka_unit_test_setup(test_duplicate_command_gets_the_same_ack_and_runs_once, setup),
+        cmocka_unit_test_setup(
+            test_a_command_resent_after_a_hello_gets_its_first_answer_and_runs_once, setup),
         cmocka_unit_test_setup(test_ping_is_answered_with_its_nonce, setup),
-        cmocka_unit_test_setup(test_unimplemented_command_is_refused, setup),
+        cmocka_unit_test_setup(test_commands_a_grip_does_not_offer_are_refused_as_unsupported,
+                               setup),
         cmocka_unit_test_setup(test_set_mode_refused_outside_idle_and_for_other_modes, setup),
         cmocka_unit_test_setup(test_state_telemetry_follows_the_decimation, setup),
         cmocka_unit_test_setup(test_telemetry_is_dropped_and_counted_when_the_queue_is_full, setup),
         cmocka_unit_test_setup(test_reading_stops_while_the_reply_queue_is_full, setup),
         cmocka_unit_test_setup(test_events_leave_a_slot_for_replies, setup),
+        cmocka_unit_test_setup(test_move_to_is_refused_outside_position_mode_with_the_mode, setup),
+        cmocka_unit_test_setup(test_move_to_ceiling_above_hard_ceiling_is_refused, setup),
+        cmocka_unit_test_setup(test_calib_put_in_chunks_then_commit_stores_the_blob, setup),
+        cmocka_unit_test_setup(test_calib_commit_with_a_wrong_crc_is_refused_and_stores_nothing,
+                               setup),
+        cmocka_unit_test_setup(test_calib_chunks_out_of_order_or_short_are_refused_with_the_offset,
+                               setup),
+        cmocka_unit_test_setup(test_calib_chunk_beyond_its_blob_or_the_buffer_is_refused, setup),
+        cmocka_unit_test_setup(test_calib_refused_by_the_grip_travels_in_the_ack, setup),
+        cmocka_unit_test_setup(test_calib_get_reads_the_record_in_chunks_with_its_crc, setup),
+        cmocka_unit_test_setup(test_reboot_needs_its_magic_and_reaches_the_grip, setup),
+        cmocka_unit_test_setup(test_clear_faults_is_refused_while_their_cause_is_present, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

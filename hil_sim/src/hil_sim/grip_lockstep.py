@@ -173,6 +173,21 @@ class CalibTable:
         return header + payload
 
     @classmethod
+    def from_doc(cls, doc: dict) -> CalibTable:
+        """The table of a `calib/<unit>.json` document (schema tfg-calib/1, forces in N);
+        not checked here: the firmware refuses what it cannot use (``calib_put``)."""
+        try:
+            fr, geo = doc["friction"], doc["geometry"]
+            return cls([(int(p["pwm_counts"]), int(round(float(p["force_N"]) * 1000)))
+                        for p in doc["table"]],
+                       int(fr["pwm_breakaway_counts"]), int(fr["pwm_running_counts"]),
+                       int(round(float(doc["temp_C"]) * 10)), int(doc["unit_id"]),
+                       int(doc["calib_id"]), tuple(int(v) for v in geo["pos_open_counts"]),
+                       int(geo["travel_um_per_rev"]), int(geo["width_open_um"]))
+        except (KeyError, TypeError, ValueError) as exc:
+            raise ValueError(f"not a tfg-calib/1 document: missing or bad field {exc}") from None
+
+    @classmethod
     def decode(cls, rec: bytes) -> CalibTable:
         magic, length, crc = struct.unpack_from("<III", rec, 0)
         payload = rec[12:12 + length]

@@ -12,7 +12,11 @@ import ctypes
 
 from hil_sim.lockstep import Firmware, FirmwareNotBuilt
 
-LINK_ABI_VERSION = 1
+LINK_ABI_VERSION = 2
+#: Oldest link ABI still accepted (1 lacks tfg_fw_link_restart_request: no restarts reported).
+LINK_ABI_MIN = 1
+#: tfg_fw_link_restart_request values (hal_sys_restart_t).
+RESTART_NONE, RESTART_FIRMWARE, RESTART_BOOTLOADER = 0, 1, 2
 
 
 class LinkPort:
@@ -37,10 +41,14 @@ class LinkPort:
         except AttributeError as exc:
             raise FirmwareNotBuilt(f"{fw.path} has no link ABI ({exc}): run `make build`") from exc
         got = lib.tfg_fw_link_abi_version()
-        if got != LINK_ABI_VERSION:
+        if not LINK_ABI_MIN <= got <= LINK_ABI_VERSION:
             raise FirmwareNotBuilt(
                 f"{fw.path} has link ABI {got}, hil_sim expects {LINK_ABI_VERSION}: "
                 "run `make build`")
+        self._restart = None
+        if got >= 2:
+            self._restart = lib.tfg_fw_link_restart_request
+            self._restart.restype, self._restart.argtypes = ctypes.c_uint32, []
         self._lib = lib
         self._buf = (ctypes.c_uint8 * self._TAKE_MAX)()
 
@@ -68,3 +76,10 @@ class LinkPort:
     def tx_refused(self) -> int:
         """Bytes the firmware offered while the buffer was full (count)."""
         return self._lib.tfg_fw_link_tx_refused()
+
+    @property
+    def restart_request(self) -> int:
+        """Restart the firmware asked for since the last reset: RESTART_NONE, RESTART_FIRMWARE
+        (a `reboot` command) or RESTART_BOOTLOADER (`bootloader`). The firmware keeps running;
+        the simulator decides what a restart means."""
+        return int(self._restart()) if self._restart is not None else RESTART_NONE

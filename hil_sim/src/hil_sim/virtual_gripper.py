@@ -86,6 +86,84 @@ def serve_virtual_gripper(obj: str | None = "tomato", seed: int = 0, realtime: b
     return 0
 
 
+class PtyGripper:
+    """A virtual gripper served on a pty by a background thread, for tests and scripts.
+
+        with PtyGripper(link="/tmp/gripper0") as vg:   # link: a stable name for the pty
+            g = Gripper(SerialTransport("/tmp/gripper0"), reconnect=True)
+            vg.unplug(); vg.plug()                       # the port vanishes, then comes back
+
+    The firmware and plant keep running across unplug/plug (a USB cable pulled and put back
+    on a powered board); plug() makes a new pty and points the link at it.
+    """
+
+    def __init__(self, rig=None, *, link: str | None = None, realtime: bool = True) -> None:
+        self.rig = build_rig(None) if rig is None else rig
+        self.link = link
+        self.realtime = realtime
+        self.port = LinkPort(self.rig.fw)
+        self.port.reset(attached=False)
+        self.rig.start()
+        self.port.reset(attached=True)
+        self.path: str | None = None
+        self._thread = None
+        self._stop: dict = {"flag": False}
+        self._fds: tuple[int, int] | None = None
+
+    def plug(self) -> str:
+        """Serve on a new pty; returns the path the host opens (the link, if one was given)."""
+        import threading
+
+        if self._thread is not None:
+            return self.path or ""
+        master, slave = os.openpty()
+        tty.setraw(slave)
+        os.set_blocking(master, False)
+        self._fds = (master, slave)
+        self.path = os.ttyname(slave)
+        if self.link is not None:
+            tmp = self.link + ".new"
+            if os.path.lexists(tmp):
+                os.unlink(tmp)
+            os.symlink(self.path, tmp)
+            os.replace(tmp, self.link)
+        self._stop = {"flag": False}
+        self._thread = threading.Thread(
+            target=_loop, args=(self.rig, self.port, master, self.realtime, self._stop, None),
+            daemon=True)
+        self._thread.start()
+        return self.link or self.path
+
+    def unplug(self) -> None:
+        """Stop serving and close the pty: the host's port vanishes."""
+        if self._thread is None:
+            return
+        self._stop["flag"] = True
+        self._thread.join()
+        self._thread = None
+        if self.link is not None and os.path.lexists(self.link):
+            os.unlink(self.link)
+        for fd in self._fds or ():
+            os.close(fd)
+        self._fds = None
+
+    def __enter__(self) -> PtyGripper:
+        self.plug()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.unplug()
+
+
+def _restart(port: LinkPort) -> None:
+    """The firmware asked for a reboot/bootloader: here the simulation goes on, but the host
+    link starts over (buffers emptied), as a board's USB re-enumerating would."""
+    kind = {1: "reboot", 2: "bootloader"}.get(port.restart_request, "restart")
+    print(f"virtual gripper: firmware asked for a {kind}; the simulation keeps running",
+          file=sys.stderr, flush=True)
+    port.reset(attached=True)
+
+
 def _loop(rig, port: LinkPort, master: int, realtime: bool, stop: dict,
           max_seconds: float | None) -> None:
     wall0 = time.monotonic_ns()
@@ -113,6 +191,8 @@ def _loop(rig, port: LinkPort, master: int, realtime: bool, stop: dict,
                 del inbox[:port.put(bytes(inbox))]
             rig.rig.run_until(min(target, rig.now_ns + STEP_NS))
             _write(master, port.take())
+            if port.restart_request:
+                _restart(port)
 
 
 def _read(master: int) -> bytes:

@@ -18,15 +18,19 @@ the firmware answers without executing it twice. Every error is one line of text
 
 from __future__ import annotations
 
+import zlib
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from tfg.link import messages as msgs
 from tfg.link.codec import LinkError, MsgClass
 from tfg.link.framing import Direction, FrameDecoder, FrameEncoder
 from tfg.link.messages import PROTO_VERSION, SCHEMA_HASH, Err, Fault, GraspState
-from tfg.link.transport import Transport
+from tfg.link.transport import Transport, TransportClosed
+from tfg.tactile.link_frames import ChunkAssembler
+from tfg.tactile.stream import TactileFrame
 
+TACTILE_FRAMES_KEPT = 256  # full tactile frames kept until tactile_frames() takes them
 KEEPALIVE_S = 0.25  # the firmware's host watchdog is 1 s: say we are here well within it
 
 
@@ -40,6 +44,15 @@ class HandshakeError(GripperError):
 
 class LinkTimeout(GripperError):
     """No answer within the timeout, retries included."""
+
+
+class PortVanished(GripperError):
+    """The port went away (unplugged, powered off, `tfg sim` stopped) and was not regained."""
+
+
+class DeviceRestarted(GripperError):
+    """The gripper restarted (or another host took it over) while the port was away: a new
+    session, so a command in flight is not sent again on its own."""
 
 
 class CommandRefused(GripperError):
@@ -63,7 +76,26 @@ def _explain(err: int, detail: int) -> str:
         return " (this firmware does not implement it)"
     if err == Err.GRASP_NOT_READY:
         return " (servos not running yet)"
+    if err == Err.GRASP_MODE:
+        return f" (not in this control mode: the gripper is in {_mode_name(detail)} mode)"
+    if err == Err.LINK_UNSUPPORTED:
+        return " (not offered by this firmware build)"
+    if err == Err.CAL_STAGE_LENGTH:
+        return f" (chunks missing or out of order: {detail} bytes staged)"
+    if err == Err.CAL_STAGE_CRC:
+        return " (the blob was damaged on the way: CRC-32 differs)"
+    if err == Err.GRASP_BLOCKED:
+        return " (the move stopped short of its target: something is in the way)"
+    if err == Err.GRIP_FAULT_ACTIVE:
+        return f" (cause still present: {Fault(detail & 0xFFFFFFFF)!r})"
     return ""
+
+
+def _mode_name(mode: int) -> str:
+    try:
+        return msgs.Mode(mode).name
+    except ValueError:
+        return str(mode)
 
 
 @dataclass(frozen=True)
@@ -77,6 +109,17 @@ class DeviceInfo:
     calib_id: int
     model_hash: int
     control_period_us: int
+    capabilities: int = 0  # Capability bits (USB, UART_LINK, FORCE_NET, BOOTLOADER, ...)
+    uptime_ms: int = 0  # device time since its firmware started, at the handshake (ms)
+
+
+@dataclass(frozen=True)
+class MoveResult:
+    """How a position-mode move (Gripper.move_to) ended."""
+
+    arrived: bool     # True: at the target; False: blocked short of it
+    width_mm: float   # width when it ended (mm)
+    force_N: float    # grip force estimate then (N): at most the move's ceiling when blocked
 
 
 @dataclass(frozen=True)
@@ -96,6 +139,10 @@ class GripperState:
     slip_score: float             # 0..1
     last_cmd_seq: int             # sequence number of the last command applied
     tlm_dropped: int              # telemetry frames the device dropped (wraps at 65536)
+    # Tactile features per pad (0 left, 1 right), from the firmware's signal chain:
+    tact_sum: tuple[int, int] = (0, 0)            # processed counts summed over the pad
+    tact_contact_taxels: tuple[int, int] = (0, 0)  # taxels in contact (count)
+    tact_centroid: tuple[tuple[float, float], ...] = ()  # (row, col) in taxels; NaN: empty
 
     @classmethod
     def from_msg(cls, m: msgs.State, t_us: int) -> GripperState:
@@ -103,31 +150,87 @@ class GripperState:
                    m.target_force_mN / 1000, m.est_force_mN / 1000, m.ceiling_mN / 1000,
                    m.width_um / 1000, tuple(v / 1000 for v in m.finger_vel_um_s),
                    tuple(t / 10 for t in m.servo_temp_dC), tuple(m.goal_pwm),
-                   m.slip_score_permille / 1000, m.last_cmd_seq, m.tlm_dropped)
+                   m.slip_score_permille / 1000, m.last_cmd_seq, m.tlm_dropped,
+                   tact_sum=tuple(m.tact_sum), tact_contact_taxels=tuple(m.tact_contact_taxels),
+                   tact_centroid=tuple((_q8(r), _q8(c)) for r, c in
+                                       zip(m.tact_centroid_row_q8, m.tact_centroid_col_q8,
+                                           strict=True)))
+
+
+def _q8(v: int) -> float:
+    # 0xFFFF: nothing presses the pad (firmware/app/tactile_link.h).
+    return float("nan") if v == 0xFFFF else v / 256.0
 
 
 class Gripper:
-    """A TF-Gripper over a Transport. reply_timeout_s is on the transport's clock."""
+    """A TF-Gripper over a Transport. reply_timeout_s is on the transport's clock.
+
+    reconnect: when the port vanishes (unplug, power cycle), wait up to reconnect_timeout_s
+    for it to come back (Transport.reopen), handshake again, restore the telemetry rate and
+    go on; without it a vanished port raises PortVanished."""
 
     def __init__(self, transport: Transport, *, reply_timeout_s: float = 0.1,
-                 retries: int = 3) -> None:
+                 retries: int = 3, reconnect: bool = False,
+                 reconnect_timeout_s: float = 10.0) -> None:
         self.t = transport
         self.reply_timeout_s = reply_timeout_s
         self.retries = retries
+        self.auto_reconnect = reconnect
+        self.reconnect_timeout_s = reconnect_timeout_s
+        self.reconnects = 0
+        self._telemetry_cfg: msgs.TelemetryConfig | None = None
         self._enc = FrameEncoder()
         self._dec = FrameDecoder(Direction.TO_HOST)
-        self._replies: list[tuple[int, msgs.Message]] = []
+        self._replies: list[tuple[int, msgs.Message]] = []  # (device t_us, reply)
+        self._dev_t_us: int | None = None  # device clock of the newest frame read (us)
+        self._hello_t_us = 0  # device clock of the handshake reply (us)
+        self._restore_pending = False  # telemetry rate to restore after a regained port
+        self._in_flight: str | None = None  # the command being sent (outermost request)
         self._latest: GripperState | None = None
         self._events: list[msgs.Event] = []
         self._subscribers: list[Callable[[GripperState], None]] = []
         self._last_tx = transport.clock()
         self.info: DeviceInfo | None = None
         self.states_seen = 0
+        self._tactile = ChunkAssembler()  # tactile_chunk telemetry -> whole frames
+        self._tactile_frames: list[TactileFrame] = []
+        self.link_status: msgs.LinkStatus | None = None  # the device's latest link counters
 
     # -- plumbing ------------------------------------------------------------------------------
+    def _where(self) -> str:
+        port = getattr(self.t, "port", None)
+        return port if isinstance(port, str) else "the gripper's port"
+
+    def _vanished(self, exc: TransportClosed) -> None:
+        """The port is gone: regain it (reconnect=True) or say so in one line. With a command
+        in flight the telemetry rate is restored after its answer (so that answer is still
+        the device's last one)."""
+        if not self.auto_reconnect:
+            raise PortVanished(f"{self._where()} vanished (unplugged or powered off?): "
+                               f"{exc}") from None
+        if self._in_flight is not None:
+            self._regain()
+        else:
+            self.reconnect()
+
+    def _read(self, timeout_s: float) -> bytes:
+        try:
+            return self.t.read(4096, timeout_s)
+        except TransportClosed as exc:
+            self._vanished(exc)
+            return b""
+
+    def _write(self, wire: bytes) -> None:
+        try:
+            self.t.write(wire)
+        except TransportClosed as exc:
+            self._vanished(exc)
+            self.t.write(wire)  # the same frame (same sequence number) on the regained port
+
     def _pump(self, timeout_s: float) -> None:
-        data = self.t.read(4096, timeout_s)
+        data = self._read(timeout_s)
         for frame in self._dec.feed(data):
+            self._dev_t_us = frame.t_us
             try:
                 m = frame.message()
             except LinkError:
@@ -139,33 +242,59 @@ class Gripper:
                     cb(self._latest)
             elif isinstance(m, msgs.Event):
                 self._events.append(m)
+            elif isinstance(m, msgs.TactileChunk):
+                done = self._tactile.feed(m)
+                if done is not None:
+                    self._tactile_frames.append(done)
+                    del self._tactile_frames[:-TACTILE_FRAMES_KEPT]  # nobody reading: newest
+            elif isinstance(m, msgs.LinkStatus):
+                self.link_status = m
             elif m.SPEC.cls == MsgClass.REPLY:
-                self._replies.append((frame.seq, m))
+                self._replies.append((frame.t_us, m))
 
     def _take_reply(self, want: type, cmd_seq: int) -> msgs.Message | None:
-        for i, (_seq, m) in enumerate(self._replies):
+        for i, (t_us, m) in enumerate(self._replies):
             if isinstance(m, msgs.Ack) and m.cmd_seq == cmd_seq:
                 del self._replies[i]
                 return m
             if isinstance(m, want) and want is not msgs.Ack:
                 del self._replies[i]
+                if isinstance(m, msgs.HelloReply):
+                    self._hello_t_us = t_us
                 return m
         return None
 
     def _request(self, msg: msgs.Message, want: type = msgs.Ack) -> msgs.Message:
+        if self._in_flight is not None:
+            return self._request_once(msg, want)
+        self._in_flight = msg.SPEC.name
+        try:
+            return self._request_once(msg, want)
+        finally:
+            self._in_flight = None
+
+    def _request_once(self, msg: msgs.Message, want: type) -> msgs.Message:
         name = msg.SPEC.name
         wire = self._enc.frame(msg)
         seq = (self._enc.next_seq - 1) & 0xFFFF
+        epoch = self.reconnects
         for _ in range(1 + self.retries):
-            self.t.write(wire)
+            # After a regained port the same frame goes again (same sequence number): the
+            # device, still in our session (reconnect checked), answers a command it already
+            # had with its first answer and does not run it twice.
+            self._write(wire)
+            regained = self.reconnects != epoch
+            epoch = self.reconnects
             self._last_tx = self.t.clock()
             end = self.t.clock() + self.reply_timeout_s
             while True:
                 got = self._take_reply(want, seq)
                 if got is not None:
+                    if regained:
+                        self._after_regain(name, got)
                     return got
                 left = end - self.t.clock()
-                if left <= 0:
+                if left <= 0 or self.reconnects != epoch:
                     break
                 self._pump(left)
         raise LinkTimeout(f"{name}: no answer from the gripper after {1 + self.retries} tries "
@@ -180,13 +309,18 @@ class Gripper:
         return ack
 
     # -- session -------------------------------------------------------------------------------
-    def connect(self) -> DeviceInfo:
-        """Handshake; HandshakeError unless the device speaks exactly this host's schema."""
+    def _hello(self) -> msgs.Message:
         try:
-            r = self._request(msgs.Hello(PROTO_VERSION, SCHEMA_HASH), msgs.HelloReply)
+            return self._request(msgs.Hello(PROTO_VERSION, SCHEMA_HASH), msgs.HelloReply)
         except LinkTimeout as exc:
             raise HandshakeError("no TF-Gripper answered the handshake (wrong port, or the "
                                  "firmware is not running)") from exc
+
+    def connect(self) -> DeviceInfo:
+        """Handshake; HandshakeError unless the device speaks exactly this host's schema."""
+        return self._accept_hello(self._hello())
+
+    def _accept_hello(self, r: msgs.Message) -> DeviceInfo:
         if isinstance(r, msgs.Ack):
             raise HandshakeError(f"device refused the handshake: {Err(r.err).name}")
         fw = f"{r.fw_version_major}.{r.fw_version_minor}.{r.fw_version_patch}"
@@ -196,10 +330,86 @@ class Gripper:
                 f"0x{r.schema_hash:08X}, this tfg speaks protocol {PROTO_VERSION} schema "
                 f"0x{SCHEMA_HASH:08X}: flash the firmware built with this tfg (`tfg flash`) "
                 f"or install the tfg release that matches firmware {fw}")
-        serial = bytes(r.unit_serial).rstrip(b"\0").decode("ascii", "replace")
+        serial = _serial_text(bytes(r.unit_serial))
         self.info = DeviceInfo(fw, r.proto_version, r.schema_hash, serial, r.calib_id,
-                               r.model_hash, r.control_period_us)
+                               r.model_hash, r.control_period_us, int(r.capabilities),
+                               r.uptime_ms)
         return self.info
+
+    def _device_uptime_ms(self) -> int:
+        """The device's uptime as of the newest frame read (ms): the handshake's, plus what
+        its clock (frame timestamps, 32-bit us) advanced since."""
+        if self.info is None:
+            return 0
+        ran_us = ((self._dev_t_us or self._hello_t_us) - self._hello_t_us) & 0xFFFFFFFF
+        return self.info.uptime_ms + ran_us // 1000
+
+    def reconnect(self, timeout_s: float | None = None) -> DeviceInfo:
+        """Re-open the port (waiting up to timeout_s, default reconnect_timeout_s, for it to
+        come back), handshake again and restore the telemetry rate. PortVanished if the port
+        does not come back, HandshakeError if something else answers there now,
+        DeviceRestarted if the gripper restarted meanwhile (a new session)."""
+        info = self._regain(timeout_s)
+        self._restore()
+        return info
+
+    def _regain(self, timeout_s: float | None = None) -> DeviceInfo:
+        """Re-open and handshake in the same session: the frame numbering goes on (no SYNC),
+        so the device's duplicate window still covers the frames sent before the port went.
+        DeviceRestarted if the device's uptime went back (it restarted) or it no longer knows
+        our numbering (another host took over); the handshake is then done anew, so the
+        Gripper can go on once the caller has looked at the gripper."""
+        timeout_s = self.reconnect_timeout_s if timeout_s is None else timeout_s
+        pending = self._in_flight
+        before, old = self._device_uptime_ms(), self.info
+        reopen = getattr(self.t, "reopen", None)
+        if reopen is None:
+            raise PortVanished(f"{self._where()} vanished and this transport cannot re-open")
+        if not reopen(timeout_s):
+            raise PortVanished(f"{self._where()} vanished and did not come back within "
+                               f"{timeout_s:g} s (plug it in again, or re-run)")
+        self._dec = FrameDecoder(Direction.TO_HOST)
+        self._replies.clear()
+        self.reconnects += 1
+        self._restore_pending = self._telemetry_cfg is not None
+        r = self._hello()
+        why = None
+        if isinstance(r, msgs.Ack) and r.err == Err.LINK_STALE:
+            why = "another host used it meanwhile"
+            self._enc = FrameEncoder(self._enc.next_seq)  # SYNC: a new session
+            r = self._hello()
+        info = self._accept_hello(r)
+        if old is not None and info.unit_serial != old.unit_serial:
+            why = f"another gripper ({info.unit_serial}) answers there now"
+        elif old is not None and info.uptime_ms + 2 < before:  # 2 ms: both sides round down
+            why = (f"it restarted (up {info.uptime_ms / 1000:.1f} s, was "
+                   f"{before / 1000:.1f} s)")
+        if why is not None:
+            self._restore()
+            raise DeviceRestarted(self._restarted_text(why, pending))
+        return info
+
+    def _restarted_text(self, why: str, pending: str | None) -> str:
+        lost = (f"`{pending}` was not sent again (it may or may not have run)"
+                if pending and pending != "hello" else "its grasp and settings are gone")
+        return (f"{self._where()} came back as a new session, {why}: {lost}; check the "
+                f"gripper, then command it again")
+
+    def _restore(self) -> None:
+        """Telemetry rate of the session, after a regained port (once)."""
+        if self._restore_pending and self._telemetry_cfg is not None:
+            self._restore_pending = False
+            self._command(self._telemetry_cfg)
+        self._restore_pending = False
+
+    def _after_regain(self, name: str, got: msgs.Message) -> None:
+        """The answer to a frame re-sent on a regained port: STALE means the device no longer
+        knows the frame's number (a restart the uptime did not show); then the rate."""
+        if isinstance(got, msgs.Ack) and got.err == Err.LINK_STALE:
+            self._restore()
+            raise DeviceRestarted(self._restarted_text("the frame was older than its window",
+                                                       name))
+        self._restore()
 
     def close(self) -> None:
         self.t.close()
@@ -216,6 +426,28 @@ class Gripper:
         """New target force of the present grasp (N)."""
         self._command(msgs.SetForce(_mN(force_N)))
 
+    def send_visual_tokens(self, tokens_int8, scale: float, frame_id: int,
+                           t_capture_us: int) -> None:
+        """Wrist-camera tokens for the on-board force network (RETAF): ``tokens_int8`` is
+        int8 [tokens][dim] (token-major, as ``tfg.nn.tokens.WristEncoder`` gives them),
+        quantized with ``scale``; ``frame_id`` wraps at 16 bits; ``t_capture_us`` is the
+        capture time on the device clock. Sent in chunks of CHUNK_BYTES, each acked."""
+        import numpy as np
+
+        tok = np.asarray(tokens_int8)
+        if tok.ndim != 2 or not np.issubdtype(tok.dtype, np.integer) or \
+                tok.min(initial=0) < -128 or tok.max(initial=0) > 127:
+            raise ValueError(f"visual tokens must be int8 [tokens][dim] (got {tok.dtype} "
+                             f"{list(tok.shape)})")
+        data = tok.astype(np.int8).tobytes()
+        n_chunks = max(1, -(-len(data) // msgs.CHUNK_BYTES))
+        for i in range(n_chunks):
+            self._command(msgs.VisualTokens(
+                frame_id=int(frame_id) & 0xFFFF, chunk_index=i, n_chunks=n_chunks,
+                frame_tokens=tok.shape[0], token_dim=tok.shape[1], scale=float(scale),
+                t_capture_us=int(t_capture_us) & 0xFFFFFFFF,
+                tokens=data[i * msgs.CHUNK_BYTES:(i + 1) * msgs.CHUNK_BYTES]))
+
     def release(self, width_mm: float = 0.0, speed: float = 0.0) -> None:
         """Let go and open to width_mm (0 = fully) at speed (mm/s, 0 = default)."""
         self._command(msgs.Open(_um(width_mm), _int(speed, "speed")))
@@ -229,11 +461,115 @@ class Gripper:
         r = self._request(msgs.Ping(nonce), msgs.Pong)
         return r.rx_t_us / 1e6
 
-    def configure_telemetry(self, state_hz: float = 100.0, link_status_period_ms: int = 0) -> None:
-        """State telemetry rate (Hz, 0 = off; rounded to a whole decimation of the control rate)."""
+    def configure_telemetry(self, state_hz: float = 100.0, link_status_period_ms: int = 0,
+                            tactile_decimation: int = 0) -> None:
+        """State telemetry rate (Hz, 0 = off; rounded to a whole decimation of the control rate);
+        tactile_decimation: a full tactile frame every N scans (0 = only requested ones)."""
         period_us = (self.info.control_period_us if self.info else 0) or 1000
         dec = 0 if state_hz <= 0 else max(1, round(1e6 / period_us / state_hz))
-        self._command(msgs.TelemetryConfig(dec, 0, link_status_period_ms))
+        cfg = msgs.TelemetryConfig(dec, _int(tactile_decimation, "tactile_decimation"),
+                                   link_status_period_ms)
+        self._command(cfg)
+        self._telemetry_cfg = cfg  # restored after a reconnect
+
+    def tactile_baseline(self, n_frames: int = 9) -> None:
+        """Capture a new no-contact tactile baseline (median of n_frames scans). Refused
+        (CommandRefused: TACT_NOT_AT_REST, TACT_BASELINE_FROZEN) while a pad is touched or
+        a grasp holds."""
+        self._command(msgs.TactileBaseline(_int(n_frames, "n_frames")))
+
+    def request_tactile(self, n_frames: int = 1) -> None:
+        """Ask for the next n_frames full tactile frames (see tactile_frames)."""
+        self._command(msgs.TactileRequest(_int(n_frames, "n_frames")))
+
+    def tactile_frames(self) -> list[TactileFrame]:
+        """Full tactile frames received since the last call (tfg.tactile.TactileFrame: the
+        firmware's processed counts, both pads)."""
+        out, self._tactile_frames = self._tactile_frames, []
+        return out
+
+    def set_mode(self, mode: str | msgs.Mode) -> None:
+        """Control mode: "force" (grasp/release/set_force) or "position" (move_to). Only while
+        IDLE; leaving position mode ends the move."""
+        if isinstance(mode, str):
+            try:
+                mode = msgs.Mode[mode.strip().upper()]
+            except KeyError:
+                names = ", ".join(m.name.lower() for m in msgs.Mode)
+                raise ValueError(f"unknown mode {mode!r} (one of: {names})") from None
+        self._command(msgs.SetMode(int(mode)))
+
+    def move_to(self, width_mm: float, speed_mm_s: float = 0.0, ceiling_N: float = 0.0) -> None:
+        """Position mode: move to width_mm (mm) at speed_mm_s (mm/s, 0 = default), never
+        pressing harder than ceiling_N (N, 0 = 45 N). Returns once started (wait_move tells how
+        it ended). Refused outside POSITION mode."""
+        if ceiling_N < 0:
+            raise ValueError(f"ceiling must not be negative (got {ceiling_N:g} N)")
+        self._events = [e for e in self._events if e.kind != msgs.EventKind.MOVE_DONE]
+        self._command(msgs.MoveTo(_um(width_mm), _int(speed_mm_s, "speed"), _mN(ceiling_N)))
+
+    def wait_move(self, timeout_s: float = 10.0) -> MoveResult:
+        """Wait (transport clock) for the move started by move_to to end: arrived, or blocked
+        (pressing at most its ceiling). LinkTimeout if it has not ended within timeout_s."""
+        end = self.t.clock() + timeout_s
+        while True:
+            for i, e in enumerate(self._events):
+                if e.kind == msgs.EventKind.MOVE_DONE:
+                    del self._events[i]
+                    force = self._latest.force_N if self._latest is not None else float("nan")
+                    return MoveResult(e.code == Err.OK, e.value / 1000, force)
+            left = end - self.t.clock()
+            if left <= 0:
+                raise LinkTimeout(f"move_to: the move did not end within {timeout_s:g} s")
+            self.poll(min(left, 0.01))
+
+    def clear_faults(self, faults: Fault | None = None) -> None:
+        """Clear latched faults whose cause is gone (None: all); refused, naming those still
+        present, if any of them is not gone."""
+        mask = int(faults) if faults is not None else sum(int(f) for f in Fault)
+        self._command(msgs.ClearFaults(mask))
+
+    def reboot(self, bootloader: bool = False) -> None:
+        """Open the grip, then restart the firmware (bootloader: into the ROM USB DFU
+        bootloader, for `tfg flash --tool dfu-util`). The port goes away afterwards."""
+        self._command(msgs.Bootloader() if bootloader else msgs.Reboot())
+
+    # -- calibration ---------------------------------------------------------------------------
+    def calib_get(self) -> tuple[bytes, int]:
+        """The active calibration record (force_calib_encode bytes) and its calib_id (0: the
+        firmware's datasheet default). Read in chunks, checked against the device's CRC-32."""
+        data = bytearray()
+        total, crc, calib_id = None, 0, 0
+        while total is None or len(data) < total:
+            off = len(data)
+            r = self._request(msgs.CalibGet(off), msgs.CalibChunk)
+            if isinstance(r, msgs.Ack):
+                raise CommandRefused("calib_get", int(r.err), r.detail)
+            if r.offset != off:
+                continue  # a late answer to an earlier try
+            if total is not None and (r.total_len, r.blob_crc32) != (total, crc):
+                raise GripperError("calib_get: the calibration changed while it was read")
+            total, crc, calib_id = r.total_len, r.blob_crc32, r.calib_id
+            if not r.data and len(data) < total:
+                raise GripperError(f"calib_get: device sent no data at offset {off} of {total}")
+            data += bytes(r.data)
+        if zlib.crc32(bytes(data)) != crc:
+            raise GripperError("calib_get: CRC-32 of the record read does not match the device's")
+        return bytes(data), calib_id
+
+    def calib_put(self, record: bytes, calib_id: int) -> None:
+        """Store a calibration record (force_calib_encode layout) on the device: chunks into
+        its staging area, then a commit it checks (length, CRC-32, the record's own rules,
+        calib_id equal to the record's) before storing. CommandRefused says why if not."""
+        record = bytes(record)
+        if not 1 <= len(record) <= 0xFFFF:
+            raise ValueError(f"a calibration record is 1..65535 bytes (got {len(record)})")
+        step = msgs.CHUNK_BYTES
+        for off in range(0, len(record), step):
+            self._command(msgs.CalibPut(len(record), off, record[off:off + step]))
+        self._command(msgs.CalibCommit(len(record), zlib.crc32(record), calib_id & 0xFFFFFFFF))
+        if self.info is not None:
+            self.info = replace(self.info, calib_id=calib_id & 0xFFFFFFFF)
 
     # -- telemetry -----------------------------------------------------------------------------
     def poll(self, timeout_s: float = 0.0) -> None:
@@ -280,6 +616,15 @@ class Gripper:
         """Call callback(state) for every sample read from now on; returns an unsubscribe."""
         self._subscribers.append(callback)
         return lambda: self._subscribers.remove(callback)
+
+
+def _serial_text(raw: bytes) -> str:
+    """The unit serial as text: printable ASCII as is (the host port's "TFG-SIM-0001"),
+    anything else (the STM32's binary 96-bit unique ID) as 24 hex digits."""
+    text = raw.rstrip(b"\0")
+    if text and all(0x20 < c < 0x7F for c in text):
+        return text.decode("ascii")
+    return raw.hex().upper()
 
 
 def _int(v: float, what: str) -> int:

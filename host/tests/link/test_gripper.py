@@ -36,7 +36,7 @@ def test_handshake_reports_the_device_identity(rig):
     assert info.schema_hash == SCHEMA_HASH
     assert info.fw_version == "0.1.0"
     assert info.control_period_us == 1000
-    assert info.unit_serial == "TFG-UNSET-00"
+    assert info.unit_serial == "TFG-SIM-0001"  # hal_host_sys.c
 
 
 def test_connect_refuses_another_schema_hash_with_what_to_do(rig, monkeypatch):

@@ -57,11 +57,11 @@ def test_check_names_the_stale_file_in_one_line(tree: Path, capsys) -> None:
 
 def test_new_error_code_in_tfg_err_makes_outputs_stale(tree: Path, capsys) -> None:
     edit(tree / "firmware/core/tfg_err.h", "    TFG_ERR_LINK_STALE = 132,",
-         "    TFG_ERR_LINK_STALE = 132,\n    TFG_ERR_LINK_NEW = 133, ///< test code")
+         "    TFG_ERR_LINK_STALE = 132,\n    TFG_ERR_LINK_NEW = 199, ///< test code")
     assert gen_link.main(["--check"], root=tree) == 1
     assert gen_link.main([], root=tree) == 0
-    assert "LINK_NEW = 133" in (tree / gen_link.OUT_PY).read_text()
-    assert '_Static_assert((int)TFG_ERR_LINK_NEW == 133' in (tree / gen_link.OUT_C).read_text()
+    assert "LINK_NEW = 199" in (tree / gen_link.OUT_PY).read_text()
+    assert '_Static_assert((int)TFG_ERR_LINK_NEW == 199' in (tree / gen_link.OUT_C).read_text()
 
 
 def test_duplicate_error_number_is_refused(tree: Path, capsys) -> None:

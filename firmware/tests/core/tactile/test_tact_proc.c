@@ -217,6 +217,24 @@ static void test_baseline_capture_refused_while_frozen_or_in_contact(void **stat
     assert_int_equal(tact_proc_capture_baseline(&proc), TFG_ERR_TACT_BASELINE_FROZEN);
 }
 
+static void test_baseline_of_n_frames_takes_an_odd_median_within_the_buffer(void **state)
+{
+    (void)state;
+    settle_baseline(); // 9 frames x 4 chunks of 128 taxels
+    assert_int_equal(tact_proc_capture_baseline_n(&proc, 4u), TFG_OK);
+    assert_int_equal(proc.bl.n, 5u); // an even count takes one more: a median needs the middle
+    rest_frames(4u * 5u - 1u);
+    assert_false(tact_proc_baseline_ready(&proc));
+    rest_frames(1u);
+    assert_true(tact_proc_baseline_ready(&proc));
+    assert_int_equal(tact_proc_capture_baseline_n(&proc, 200u), TFG_OK);
+    assert_int_equal(proc.bl.n, TACT_BASELINE_MAX_N);
+    assert_int_equal(tact_proc_capture_baseline(&proc), TFG_OK);
+    assert_int_equal(proc.bl.n, cfg.baseline_n); // the plain call goes back to the configured
+    tact_proc_freeze_baseline(&proc, true);
+    assert_int_equal(tact_proc_capture_baseline_n(&proc, 3u), TFG_ERR_TACT_BASELINE_FROZEN);
+}
+
 static void test_frozen_baseline_keeps_a_held_press_constant(void **state)
 {
     (void)state;
@@ -284,6 +302,8 @@ int main(void)
         cmocka_unit_test_setup(test_features_keep_absolute_counts_and_find_the_centroid, setup),
         cmocka_unit_test_setup(test_skipped_frame_numbers_raise_frames_lost, setup),
         cmocka_unit_test_setup(test_baseline_capture_refused_while_frozen_or_in_contact, setup),
+        cmocka_unit_test_setup(test_baseline_of_n_frames_takes_an_odd_median_within_the_buffer,
+                               setup),
         cmocka_unit_test_setup(test_frozen_baseline_keeps_a_held_press_constant, setup),
         cmocka_unit_test_setup(test_tracking_follows_rest_drift_so_it_is_no_contact, setup),
         cmocka_unit_test_setup(test_without_tracking_rest_drift_becomes_a_contact, setup),

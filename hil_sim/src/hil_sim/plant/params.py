@@ -10,12 +10,15 @@ Refine assumptions with measurements (``calib/``).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 
 from hil_sim.xl430.params import XL430Params
 
 #: Standard gravity (m/s^2).
 GRAVITY_M_S2 = 9.80665
+#: Present Position at the open stop on the reference build (1/4096 rev).
+OPEN_COUNTS = 200
 
 
 @dataclass(frozen=True)
@@ -60,10 +63,13 @@ class TransmissionParams:
     """Physical shaft direction that closes each finger (+1 = CCW). Geometry: the
     second finger is mirrored, so the same CCW rotation opens it; the firmware
     sets Drive Mode reverse on that servo so that positive PWM closes both."""
-    open_angle_rad: tuple[float, float] = (0.25, -0.25)
+    open_angle_rad: tuple[float, float] = (OPEN_COUNTS * 2.0 * math.pi / 4096,
+                                           -OPEN_COUNTS * 2.0 * math.pi / 4096)
     """Physical shaft angle at the open stop for servos made by
-    ``GripperPlant.build`` (rad). Assumption: the whole travel (5.6 rad) then fits
-    in one turn of the absolute encoder."""
+    ``GripperPlant.build`` (rad). The reference build's assembly: horns fitted so the
+    open stop reads Present Position 200 on both servos (``OPEN_COUNTS``; finger 2
+    reads +200 in its reversed Drive Mode), as the firmware's default calibration
+    assumes; the whole travel (5.6 rad) then fits in one turn of the absolute encoder."""
 
     @property
     def force_floor_N(self) -> float:

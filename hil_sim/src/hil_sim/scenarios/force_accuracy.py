@@ -8,8 +8,11 @@
    hint) to a target; peak true force over the target (the plant's peak squeeze),
    and the held force 0.5, 2, 5 and 10 s after HOLDING (soft objects creep up).
 
-Run: ``python -m hil_sim.scenarios.force_accuracy``. The calibration is the
-rig's quick simulated `tfg calib force` of the same plant.
+Run: ``python -m hil_sim.scenarios.force_accuracy [--calib calib/sim_unit.json]``.
+The calibration (stored in the firmware's storage before it boots) is by default
+the simulated unit's `tfg calib force --sim --unit sim_unit` (``calib/sim_unit.json``:
+load cell through its HX711 board, monotone fit); ``--calib default`` runs on the
+firmware's built-in datasheet table, ``--calib rig`` on the rig's true-force one.
 """
 
 from __future__ import annotations
@@ -18,7 +21,7 @@ import argparse
 
 import numpy as np
 
-from hil_sim.scenarios.grip_rig import PlantRig, plant_calibration
+from hil_sim.scenarios.grip_rig import SIM_UNIT_CALIB, PlantRig, load_calib
 
 RANGE_mN = (450, 700, 1000, 2000, 5000, 10000, 20000, 30000, 45000)
 CONTACT_CASES = (("block", 1000), ("block", 2000), ("block", 5000), ("tofu", 3500),
@@ -37,7 +40,7 @@ def force_range(calib, targets_mN=RANGE_mN, settle_ms: int = 1000) -> list[tuple
     """(target N, true N, estimate N) for each target, one grasp stepped upward."""
     from hil_sim.plant import rigid_block
 
-    rig = PlantRig(rigid_block(0.03, 1e6), jaw_width_m=0.034, calib=calib)
+    rig = PlantRig(rigid_block(0.03, 1e6), jaw_width_m=0.034, calib=calib, tactile=False)
     rig.start()
     rig.fw.grasp(targets_mN[0])
     _wait(rig, "HOLDING")
@@ -61,7 +64,7 @@ def contact_overshoot(calib, kind: str, target_mN: int, seed: int = 3, gap_m: fl
 
     obj = rigid_block(0.03, 1e6) if kind == "block" else sample_object(
         kind, np.random.default_rng(seed))
-    rig = PlantRig(obj, jaw_width_m=obj.width_m + 2 * gap_m, calib=calib)
+    rig = PlantRig(obj, jaw_width_m=obj.width_m + 2 * gap_m, calib=calib, tactile=False)
     rig.start()
     rig.fw.grasp(target_mN)
     _wait(rig, "HOLDING")
@@ -76,8 +79,15 @@ def contact_overshoot(calib, kind: str, target_mN: int, seed: int = 3, gap_m: fl
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.parse_args(argv)
-    calib = plant_calibration()
+    ap.add_argument("--calib", default=SIM_UNIT_CALIB,
+                    help=f"a calib/<unit>.json file (default {SIM_UNIT_CALIB}), 'default' "
+                         "or 'rig'")
+    args = ap.parse_args(argv)
+    try:
+        calib = load_calib(args.calib)
+    except ValueError as exc:
+        ap.error(str(exc))
+    print(f"calibration: {args.calib}")
     print("target_N  true_N  error_N  limit_N  estimate_N")
     for target, true_N, est in force_range(calib):
         limit = max(0.2, 0.02 * target)

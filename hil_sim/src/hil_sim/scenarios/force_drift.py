@@ -70,7 +70,10 @@ def drift_target_mN(table: CalibTable, pwm: int = DRIVE_PWM) -> int:
 
 def calibrate(rig: str = "servo", servo_base: XL430Params | None = None) -> CalibTable:
     """A quick simulated `tfg calib force` of a fresh, cold unit ("servo" or "plant")."""
-    r = GripRig(params=servo_base) if rig == "servo" else PlantRig(servo_base=servo_base)
+    if rig == "servo":
+        r = GripRig(params=servo_base)
+    else:
+        r = PlantRig(servo_base=servo_base, tactile=False)
     r.start()
     return r.measure_calibration()
 
@@ -92,8 +95,8 @@ def _make_rig(rig: str, table: CalibTable, period_us: int, quiet_step_ms: float 
     if quiet_step_ms is not None:
         params = params.with_(quiet_step_s=quiet_step_ms * 1e-3)
     r = PlantRig(rigid_block(block_width_m, 1e6), jaw_width_m=block_width_m + 1e-4,
-                 params=params, servo_base=base, calib=table, cycle_period_us=period_us,
-                 watchdog_20ms=watchdog)
+                 tactile=False, params=params, servo_base=base, calib=table,
+                 cycle_period_us=period_us, watchdog_20ms=watchdog)
     r.start()
     return r
 

@@ -16,6 +16,7 @@ turns servo 1 CCW (+angle) and servo 2 CW (-angle); both mean "closing".
 from __future__ import annotations
 
 import functools
+import json
 import math
 from dataclasses import dataclass
 
@@ -43,6 +44,15 @@ def _prepare_nvm(fw: GripFirmware, calib: CalibTable | None, keep: bool) -> None
     if keep:
         return
     fw.nvm_put(calib.encode() if calib is not None else b"")
+
+
+def _check_loaded(fw: GripFirmware, calib: CalibTable | None, keep: bool) -> None:
+    # A rig given a calibration runs on it or not at all: a refused record would leave the
+    # firmware on its default table and every figure measured would be the default's.
+    st = fw.grip_status()
+    if calib is not None and not keep and st.calib_source != 1:
+        raise RuntimeError(f"the firmware refused the rig's calibration (tfg_err "
+                           f"{st.calib_err}) and runs on its default table")
 
 
 def _measure_breakaway(rig, dwell_ms: int = 60) -> int:
@@ -107,6 +117,7 @@ class GripRig:
             self.rig.run_for(MS)
         if not self.fw.grip_status().flags & 1:
             raise RuntimeError(f"grip app not ready after {limit_ms} ms (bus {self.fw.state})")
+        _check_loaded(self.fw, self.calib, keep_nvm)
 
     def run_ms(self, ms: float, alive: bool = True, chunk_ms: float = 100.0) -> None:
         """Advance ms of simulated time; unless alive=False the host says it is alive every
@@ -229,12 +240,17 @@ class PlantRig:
     obj: the object between the fingers (``hil_sim.plant.catalog``), or None;
     jaw_width_m: start width (default open); calib: a CalibTable planted in the
     firmware's storage before start (as if `tfg calib force` had stored it).
+    tactile: render the plant's pad contacts into the firmware's tactile ADC
+    (``hil_sim.tactile.plant_feed.PlantTactile``, kept as ``self.tactile``); True for the
+    default pad model, a ``hil_sim.tactile.PadParams`` for another, False for pads at rest.
+    tactile_faults: faults of pad 0 and pad 1 (``hil_sim.tactile.PadFaults`` or None).
     """
 
     def __init__(self, obj=None, *, jaw_width_m: float | None = None, params=None,
                  cycle_period_us: int = 1000, watchdog_20ms: int | None = None,
                  servo_base: XL430Params | None = None, calib: CalibTable | None = None,
-                 baud_bps: int = 2_000_000) -> None:
+                 baud_bps: int = 2_000_000, tactile=True, tactile_faults=(None, None),
+                 tactile_seed: int = 0) -> None:
         from hil_sim.plant import GripperParams, GripperPlant, plant_bus
 
         self.fw = GripFirmware()
@@ -249,6 +265,13 @@ class PlantRig:
         if watchdog_20ms is not None:
             self.cfg.watchdog_20ms = watchdog_20ms
         self.calib = calib
+        self.tactile = None
+        if tactile is not False:
+            from hil_sim.tactile.plant_feed import PlantTactile
+
+            pad_params = None if tactile is True else tactile
+            self.tactile = PlantTactile(self.plant, self.fw, pad_params, tactile_seed,
+                                        faults=tuple(tactile_faults))
 
     @property
     def now_ns(self) -> int:
@@ -270,6 +293,7 @@ class PlantRig:
             self.rig.run_for(MS)
         if not self.fw.grip_status().flags & 1:
             raise RuntimeError(f"grip app not ready after {limit_ms} ms (bus {self.fw.state})")
+        _check_loaded(self.fw, self.calib, keep_nvm)
 
     def run_ms(self, ms: float, alive: bool = True, chunk_ms: float = 100.0) -> None:
         """Advance ms of simulated time, the host alive every chunk_ms unless alive=False."""
@@ -350,7 +374,7 @@ class PlantRig:
 def plant_calibration(pwms: tuple[int, ...] = CALIB_PWMS) -> CalibTable:
     """One simulated calibration of the default plant per process (tests share it); the
     jaw starts a few mm outside the 20 mm gauge, as a user would place it."""
-    rig = PlantRig(jaw_width_m=0.026)
+    rig = PlantRig(jaw_width_m=0.026, tactile=False)  # the force side only: faster
     rig.start()
     return rig.measure_calibration(pwms=pwms)
 
@@ -361,3 +385,26 @@ def servo_calibration() -> CalibTable:
     rig = GripRig()
     rig.start()
     return rig.measure_calibration()
+
+
+#: The simulated unit's calibration as `tfg calib force --sim --unit sim_unit` wrote it.
+SIM_UNIT_CALIB = "calib/sim_unit.json"
+
+
+def load_calib(spec: str) -> CalibTable | None:
+    """A scenario's --calib: "default" (None: nothing stored, the firmware's own table),
+    "rig" (``plant_calibration``: the rig's quick true-force calibration of the plant) or
+    the path of a `calib/<unit>.json` file (e.g. from `tfg calib force --sim`)."""
+    if spec == "default":
+        return None
+    if spec == "rig":
+        return plant_calibration()
+    try:
+        with open(spec, encoding="utf-8") as fh:
+            doc = json.load(fh)
+    except FileNotFoundError:
+        raise ValueError(f"no calibration file {spec}: make one with `tfg calib force --sim "
+                         f"--unit sim_unit --out {spec}`, or pass --calib default") from None
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"{spec} is not JSON ({exc.msg} at line {exc.lineno})") from None
+    return CalibTable.from_doc(doc)

@@ -6,6 +6,8 @@ Two ways in:
   any number of instances (each owns its memory).
 * ``TactLockstep``: the scan + chain (``tactile_app``) in simulated time against
   analog maps the simulator sets (``tfg_fw_tact_*``); one per process (static state).
+* ``FirmwareTactile``: the same scan inside the whole firmware (``lockstep.Firmware``,
+  ``tfg_fw_start``): maps in, frame records, faults and the bridge's counters out.
 
 Structures mirror firmware/core/tactile/*.h and firmware/ports/host/tfg_fw_tactile.h;
 their sizes are checked against the library at load.
@@ -21,7 +23,7 @@ import numpy as np
 
 from hil_sim.lockstep import FirmwareNotBuilt, find_library
 
-ABI_VERSION = 1
+ABI_VERSION = 2
 N_PADS = 2
 MAX_ROWS = 16
 MAX_COLS = 32
@@ -93,7 +95,17 @@ class Record(ctypes.Structure):
                 ("feat", Features * N_PADS)]
 
 
-_SIZES = [ScanCfg, ProcCfg, Frame, Features, Event, Faults, None, ScanStats, Record]
+class BridgeStats(ctypes.Structure):
+    """tactile_bridge_stats_t (firmware/app/tactile_bridge.h)."""
+
+    _fields_ = [(n, u32) for n in ("onsets_used", "onsets_ignored", "slips_used",
+                                   "slips_ignored", "faults", "recaptures", "link_lost",
+                                   "last_onset_t_us", "closing_onset_t_us")] + \
+        [(n, u8) for n in ("frozen", "usable_mask", "fault_mask", "recapture_due")]
+
+
+_SIZES = [ScanCfg, ProcCfg, Frame, Features, Event, Faults, None, ScanStats, Record,
+          BridgeStats]
 
 EVENT_NAMES = {1: "CONTACT_ONSET", 2: "CONTACT_END", 3: "SLIP", 4: "FAULT",
                5: "FAULT_CLEARED", 6: "BASELINE_DONE", 7: "FRAMES_LOST"}
@@ -169,6 +181,8 @@ def load(path: Path | None = None) -> ctypes.CDLL:
         "tfg_fw_tact_proc_copy_out": (None, [vp, ctypes.POINTER(i16)]),
         "tfg_fw_tact_steps": (ctypes.c_uint64, []),
         "tfg_fw_tact_glitches": (u32, []),
+        "tfg_fw_tact_faults": (ctypes.c_bool, [u8, ctypes.POINTER(Faults)]),
+        "tfg_fw_tact_bridge_stats": (None, [ctypes.POINTER(BridgeStats)]),
         "tactile_app_default_cfg": (AppCfg, []),
         "tactile_app_pop_event": (ctypes.c_bool, [ctypes.POINTER(Event)]),
         "tactile_app_freeze_baseline": (None, [ctypes.c_bool]),
@@ -374,3 +388,61 @@ class TactLockstep:
 
     def frame_time_us(self, conv_ns: int = 1286) -> int:
         return self.lib.tact_scan_frame_time_us(ctypes.byref(self.cfg.scan), conv_ns)
+
+
+class FirmwareTactile:
+    """The tactile side of the whole firmware in lockstep (``lockstep.Firmware``): the
+    simulator sets what each pad's ADC reads, the firmware scans it inside fw_step.
+    After ``Firmware.start`` every taxel reads the rest level (40 counts) until set."""
+
+    def __init__(self, fw) -> None:
+        self.lib = load(fw.path)
+        cfg = self.lib.tactile_app_default_cfg()
+        self.rows, self.cols = cfg.scan.rows, cfg.scan.cols
+        self.cfg = cfg
+        self._rec = (Record * 256)()
+
+    def set_maps(self, maps) -> None:
+        """What each pad's ADC reads from now on: (2, rows, cols) counts."""
+        for pad in range(N_PADS):
+            m = np.ascontiguousarray(maps[pad], dtype=np.uint16).reshape(-1)
+            self.lib.tfg_fw_tact_set_map(pad, _u16p(m), m.size)
+
+    def records(self) -> list[Record]:
+        """Frame records (features of both pads, usable/contact flags) since the last call."""
+        out: list[Record] = []
+        while True:
+            n = self.lib.tfg_fw_tact_take_records(self._rec, 256)
+            out += [Record.from_buffer_copy(self._rec[i]) for i in range(n)]
+            if n < 256:
+                return out
+
+    @property
+    def records_lost(self) -> int:
+        return self.lib.tfg_fw_tact_records_lost()
+
+    def processed(self) -> np.ndarray:
+        out = np.zeros(MAX_TAXELS, dtype=np.int16)
+        self.lib.tfg_fw_tact_processed(out.ctypes.data_as(ctypes.POINTER(i16)))
+        n = self.rows * self.cols
+        return out.reshape(N_PADS, MAX_PER_PAD)[:, :n].reshape(N_PADS, self.rows, self.cols)
+
+    def scan_stats(self) -> dict[str, int]:
+        st = ScanStats()
+        self.lib.tactile_app_scan_stats(ctypes.byref(st))
+        return {n: getattr(st, n) for n, _ in st._fields_}
+
+    def faults(self, pad: int) -> Faults:
+        f = Faults()
+        if not self.lib.tfg_fw_tact_faults(pad, ctypes.byref(f)):
+            raise IndexError(f"pad {pad} out of range 0..{N_PADS - 1}")
+        return f
+
+    def usable(self, pad: int) -> bool:
+        return self.lib.tactile_app_pad_usable(pad)
+
+    def bridge(self) -> dict[str, int]:
+        """The tactile bridge's counters (onsets/slips handed to the grasp, faults, ...)."""
+        st = BridgeStats()
+        self.lib.tfg_fw_tact_bridge_stats(ctypes.byref(st))
+        return {n: getattr(st, n) for n, _ in st._fields_}

@@ -105,16 +105,20 @@ class LineGauge:
 
 
 class SerialGauge(LineGauge):
-    """An HX711-style board on a serial port (one number per line, N or g)."""
+    """An HX711-style board on a serial port (one number per line, N or g).
 
-    def __init__(self, port: str, baud_bps: int = 115200, **kw) -> None:
+    wait(s): how time passes between polls (default: sleep; a simulated jaw passes
+    simulated time instead, its board still talking through a real port)."""
+
+    def __init__(self, port: str, baud_bps: int = 115200, *,
+                 wait: Callable[[float], None] | None = None, **kw) -> None:
         import serial
 
         try:
             self.port = serial.Serial(port, baud_bps, timeout=0)
-        except serial.SerialException as exc:
+        except (serial.SerialException, ValueError) as exc:
             raise OSError(f"cannot open gauge port {port}: {exc}") from exc
-        super().__init__(self._read_port, time.sleep, **kw)
+        super().__init__(self._read_port, wait or time.sleep, **kw)
 
     def _read_port(self) -> bytes:
         n = self.port.in_waiting

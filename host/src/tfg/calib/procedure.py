@@ -34,30 +34,96 @@ class Result:
     sim_duration_s: float
 
 
-def sim_gauge_for(rig, seed: int = 1):
-    """A simulated 5 kg load cell + HX711 board on rig's plant, read as a line stream."""
+def sim_gauge_for(rig, seed: int = 1, unit: str = "N"):
+    """A simulated 5 kg load cell + HX711 board on rig's plant: (cell, board, the board
+    read as a line stream)."""
     from hil_sim.plant import HX711Board, LoadCell
 
     cell = LoadCell(rng=seed)
     cell.attach(rig.plant)
-    board = HX711Board(cell, tare_samples=5)
-    gauge = LineGauge(board.read, lambda s: rig.run_ms(s * 1000.0))
-    return cell, gauge
+    board = HX711Board(cell, tare_samples=5, unit=unit)
+    gauge = LineGauge(board.read, lambda s: rig.run_ms(s * 1000.0), unit=unit)
+    return cell, board, gauge
+
+
+class BoardOnPty:
+    """The simulated HX711 board's lines served on a pseudo-terminal as a board's USB
+    serial port would carry them; ``pump()`` sends what it printed since the last call.
+    Like a real port's driver buffer, it keeps at most ``keep_bytes`` of unread lines
+    (whole lines, the newest) when the reader has not been polling."""
+
+    def __init__(self, board, keep_bytes: int = 2048) -> None:
+        import os
+        import tty
+
+        self.board = board
+        self.keep_bytes = keep_bytes
+        self.master, self.slave = os.openpty()
+        tty.setraw(self.slave)
+        os.set_blocking(self.master, False)
+        self.path = os.ttyname(self.slave)
+
+    def pump(self) -> None:
+        import os
+
+        data = self.board.read()
+        if len(data) > self.keep_bytes:
+            cut = data.find(b"\n", len(data) - self.keep_bytes)
+            data = data[cut + 1:] if cut >= 0 else b""
+        try:
+            os.write(self.master, data)
+        except BlockingIOError:
+            pass  # the reader is not draining the port: the bytes are lost, as on a UART
+
+    def close(self) -> None:
+        import os
+
+        os.close(self.master)
+        os.close(self.slave)
 
 
 def run_sim(unit: str, pwms: tuple[int, ...] = DEFAULT_PWMS, gauge: str = "sim",
-            manual=None, seed: int = 1) -> Result:
-    """The whole procedure on a fresh simulated gripper; gauge "sim" or "manual"
-    (manual: a ManualGauge asked at each step)."""
+            manual=None, seed: int = 1, gauge_unit: str = "N") -> Result:
+    """The whole procedure on a fresh simulated gripper. gauge: "sim" (the simulated
+    HX711 board's lines read directly), "serial" (the same board on a pseudo-terminal,
+    read through SerialGauge exactly as a real board on a serial port) or "manual"
+    (manual: a ManualGauge asked at each step). gauge_unit: what the simulated board
+    prints, "N" or "g" (grams-force), read back in the same unit."""
     from hil_sim.scenarios.grip_rig import PlantRig
 
-    rig = PlantRig(jaw_width_m=0.026)
+    if gauge not in ("sim", "serial", "manual"):
+        raise ValueError(f"gauge {gauge!r} is not sim, serial or manual")
+    rig = PlantRig(jaw_width_m=0.026, tactile=False)  # the load cell is the reference
     rig.start()
     t0_ns = rig.now_ns
-    cell, line_gauge = sim_gauge_for(rig, seed)
-    reader = line_gauge if gauge == "sim" else manual
+    cell, board, line_gauge = sim_gauge_for(rig, seed, gauge_unit)
+    pty = None
+    reader = {"sim": line_gauge, "manual": manual}.get(gauge)
+    if gauge == "serial":
+        import time as _time
+
+        from tfg.calib.gauges import SerialGauge
+
+        pty = BoardOnPty(board)
+
+        def wait(s: float) -> None:
+            rig.run_ms(s * 1000.0)
+            pty.pump()
+            _time.sleep(0.001)  # let the bytes cross the pty
+
+        reader = SerialGauge(pty.path, wait=wait, unit=gauge_unit)
     if reader is None:
         raise ValueError(f"gauge {gauge!r} needs a reader")
+    try:
+        return _procedure(rig, t0_ns, unit, pwms, gauge, cell, line_gauge, reader)
+    finally:
+        if pty is not None:
+            reader.close()
+            pty.close()
+
+
+def _procedure(rig, t0_ns: int, unit: str, pwms: tuple[int, ...], gauge: str, cell,
+               line_gauge, reader) -> Result:
     # Let the board tare on the empty jaw before any step.
     rig.run_ms(800)
     line_gauge.readings()
@@ -140,7 +206,8 @@ DEFAULT_ASSUMPTIONS = [
     "stall torque proportional to PWM",
     "pulley pitch radius 8.5 mm: 176.5 N at 100 % PWM, 199.4 mN per count",
     "belt and rail pass the torque on without loss at stall; force equal along the finger",
-    "friction costs 6 counts while moving (running) and 9 counts to break away",
+    "friction is the 0.45 N force floor: 2 counts while moving (running), 4 counts to "
+    "break away",
     "copper at 25 degC during the calibration",
     "jaw fully open (95 mm) at Present Position 200 on both servos; 53.407 mm travel per turn",
     "unit_id 0: generic, not measured on any unit",

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 """``tfg calib``: measure a unit's force map (`force`), check a file (`show`), write the
-reference build's default (`default`)."""
+reference build's default (`default`), run the thermal drift test (`thermal`)."""
 
 from __future__ import annotations
 
@@ -49,9 +49,18 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     f.add_argument("--unit", required=True, type=unit_name, help="unit name (file name, id)")
     f.add_argument("--out", metavar="JSON", help="output file (default calib/<unit>.json)")
     f.add_argument("--plot", metavar="PNG", help="also draw the PWM-force figure here")
-    f.add_argument("--gauge", choices=("sim", "manual"), default="sim",
-                   help="reference: the simulated HX711 load cell (default) or readings "
-                        "typed at a prompt per step")
+    f.add_argument("--gauge", choices=("sim", "serial", "manual", "interactive"),
+                   default="sim",
+                   help="reference: the simulated HX711 load cell (default), an HX711-style "
+                        "board streaming one reading per line on a serial port (with --sim: "
+                        "the simulated board on a pseudo-terminal), or readings typed at a "
+                        "prompt per step (manual = interactive)")
+    f.add_argument("--gauge-port", metavar="PORT",
+                   help="serial port of the gauge board (--gauge serial, real unit)")
+    f.add_argument("--gauge-baud", type=int, default=115200, metavar="BPS",
+                   help="gauge board baud rate (default 115200)")
+    f.add_argument("--gauge-unit", choices=("N", "g"), default="N",
+                   help="what the board's lines count: newtons (default) or grams-force")
     f.add_argument("--pwm", type=pwm_list, help="PWM steps, counts (default: 16 steps 7..230)")
     f.set_defaults(run=_run_force)
     s = csub.add_parser("show", help="check a calibration file and print it",
@@ -63,6 +72,59 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                         description="The firmware's default table as a calibration file.")
     d.add_argument("--out", default="calib/default_reference.json", metavar="JSON")
     d.set_defaults(run=_run_default)
+    t = csub.add_parser("thermal", help="the 20 %% PWM / 20 min thermal drift test",
+                        description="Hold at the force 20 %% PWM gives at the calibration "
+                                    "temperature for 20 min, once per thermal compensation "
+                                    "mode (none, sensor, model); print each mode's drift, "
+                                    "draw force against time.")
+    t.add_argument("--sim", action="store_true", default=True,
+                   help="the simulated unit (the default, and the only one for now)")
+    t.add_argument("--port", metavar="PORT",
+                   help="a real gripper (needs the host link and a load cell: not yet)")
+    t.add_argument("--minutes", type=_positive_minutes, default=20.0,
+                   help="hold length, simulated minutes (default 20, the paper's)")
+    t.add_argument("--period-us", type=int, default=100_000, choices=(1000, 10_000, 100_000),
+                   help="bus cycle during the hold (default 100000: nothing moves in a hold, "
+                        "and 10 ms gives the same figures to 0.05 %%)")
+    t.add_argument("--rig", choices=("servo", "plant"), default="servo",
+                   help="servo: both shafts against rigid stops (the headline); plant: a "
+                        "stiff block in the gripper plant (friction hides small drift)")
+    t.add_argument("--modes", type=_modes, default=("none", "sensor", "model"),
+                   help="comma-separated compensation modes (default none,sensor,model)")
+    t.add_argument("--png", default="out/thermal_drift.png", metavar="PNG",
+                   help="force against time (default out/thermal_drift.png)")
+    t.add_argument("--json", action="store_true", help="print the figures as JSON")
+    t.set_defaults(run=_run_thermal)
+
+
+def _positive_minutes(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = -1.0
+    if not 0.1 <= value <= 600.0:
+        raise argparse.ArgumentTypeError(f"minutes must be 0.1..600 (got {text!r})")
+    return value
+
+
+def _modes(text: str) -> tuple[str, ...]:
+    modes = tuple(m.strip() for m in text.split(",") if m.strip())
+    if not modes or any(m not in ("none", "sensor", "model") for m in modes):
+        raise argparse.ArgumentTypeError(
+            f"modes are a comma-separated choice of none, sensor, model (got {text!r})")
+    return modes
+
+
+def _gauge_checks(args: argparse.Namespace) -> None:
+    if args.gauge != "serial" and args.gauge_port:
+        raise ValueError("--gauge-port is for --gauge serial")
+    if args.gauge == "serial" and args.sim and args.gauge_port:
+        raise ValueError("with --sim the serial gauge is the simulated HX711 board on a "
+                         "pseudo-terminal: drop --gauge-port (a board on a real port measures "
+                         "a real jaw, which needs the host link)")
+    if args.gauge == "serial" and not args.sim and not args.gauge_port:
+        raise ValueError("--gauge serial needs --gauge-port PORT (the load-cell board's "
+                         "serial port, e.g. /dev/ttyUSB1)")
 
 
 def _run_force(args: argparse.Namespace) -> int:
@@ -70,10 +132,13 @@ def _run_force(args: argparse.Namespace) -> int:
     from tfg.calib.plot import plot_calibration
     from tfg.calib.procedure import DEFAULT_PWMS, run_sim
 
+    _gauge_checks(args)
     if not args.sim:
         raise ValueError("only --sim is available: driving a real gripper needs the host link")
-    manual = ManualGauge() if args.gauge == "manual" else None
-    res = run_sim(args.unit, args.pwm or DEFAULT_PWMS, gauge=args.gauge, manual=manual)
+    gauge = "manual" if args.gauge == "interactive" else args.gauge
+    manual = ManualGauge() if gauge == "manual" else None
+    res = run_sim(args.unit, args.pwm or DEFAULT_PWMS, gauge=gauge, manual=manual,
+                  gauge_unit=args.gauge_unit)
     out = save_calibration(res.doc, args.out or f"calib/{args.unit}.json")
     for p in res.fit.points:
         res_txt = "" if p.residual_N is None else f"  residual {p.residual_N:+.3f} N"
@@ -121,4 +186,30 @@ def _run_default(args: argparse.Namespace) -> int:
     from tfg.calib.procedure import default_reference_doc
 
     print(f"saved {save_calibration(default_reference_doc(), args.out)}")
+    return 0
+
+
+def _run_thermal(args: argparse.Namespace) -> int:
+    import json
+
+    from tfg.calib.thermal import plot_thermal, report_lines, run_sim
+
+    if args.port:
+        raise ValueError("the drift test of a real gripper needs the host link to hold the "
+                         "PWM and a load cell in the jaw to read it: not available yet; run "
+                         "it on the simulated unit (--sim, the default)")
+    results = run_sim(args.minutes, args.period_us, args.rig, args.modes)
+    title = (f"thermal drift at 20 % PWM, {args.minutes:g} min, 25 degC ambient "
+             f"(simulated, {args.rig} rig)")
+    png = plot_thermal(results, args.png, title)
+    if args.json:
+        print(json.dumps({"minutes": args.minutes, "period_us": args.period_us,
+                          "rig": args.rig, "png": str(png),
+                          "modes": [r.as_dict() for r in results]}, indent=1))
+    else:
+        print(f"thermal drift test: {args.minutes:g} min at 20 % PWM (simulated, {args.rig} "
+              f"rig, bus every {args.period_us / 1000:g} ms)")
+        for line in report_lines(results):
+            print(line)
+        print(f"plot {png}")
     return 0

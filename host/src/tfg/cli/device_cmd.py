@@ -20,6 +20,8 @@ GRIP_OK = ("HOLDING", "SLIP")
 OPEN_DONE = ("IDLE", "FAULT")
 #: How long a port may stay silent before the handshake gives up (s).
 HANDSHAKE_TIMEOUT_S = 0.25
+#: How long a session that rides out an unplug waits for the port to come back (s).
+RECONNECT_TIMEOUT_S = 30.0
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -80,8 +82,9 @@ def _width(text: str) -> float:
 
 
 @contextmanager
-def _session(port: str) -> Iterator:
-    """A connected Gripper on port; every failure becomes one line the user can act on."""
+def _session(port: str, reconnect: bool = False) -> Iterator:
+    """A connected Gripper on port; every failure becomes one line the user can act on.
+    reconnect: ride out an unplug (the Gripper re-opens the port when it comes back)."""
     from tfg.gripper import Gripper, HandshakeError
     from tfg.link.transport import SerialTransport
 
@@ -92,7 +95,8 @@ def _session(port: str) -> Iterator:
     try:
         while transport.read(4096, 0.0):
             pass  # whatever the device wrote while nobody listened is stale
-        g = Gripper(transport, reply_timeout_s=HANDSHAKE_TIMEOUT_S)
+        g = Gripper(transport, reply_timeout_s=HANDSHAKE_TIMEOUT_S, reconnect=reconnect,
+                    reconnect_timeout_s=RECONNECT_TIMEOUT_S)
         try:
             g.connect()
         except HandshakeError as exc:
@@ -165,11 +169,18 @@ def _run_info(args: argparse.Namespace) -> int:
             f"  protocol      {info.proto_version} (schema 0x{info.schema_hash:08X})",
             f"  unit serial   {info.unit_serial}",
             f"  calibration   {info.calib_id}" + (" (none stored)" if info.calib_id == 0 else ""),
-            f"  model hash    0x{info.model_hash:08X}",
+            f"  model hash    0x{info.model_hash:08X}" + (" (none)" if not info.model_hash else ""),
+            f"  capabilities  {_caps(info.capabilities)}",
             f"  control rate  {1e6 / info.control_period_us:g} Hz"
             if info.control_period_us else "  control rate  unknown",
             "  " + _state_line(state)])
     return 0
+
+
+def _caps(bits: int) -> str:
+    from tfg.link.messages import Capability
+
+    return ",".join(c.name for c in Capability if c & bits and c.name) or "none"
 
 
 def _run_grip(args: argparse.Namespace) -> int:

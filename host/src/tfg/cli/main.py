@@ -15,6 +15,8 @@ from tfg.cli import (
     bench_cmd,
     calib_cmd,
     device_cmd,
+    link_cmds,
+    move_cmd,
     nn_cmd,
     servo_cmd,
     sim_cmd,
@@ -41,6 +43,8 @@ def build_parser() -> argparse.ArgumentParser:
     tactile_cmd.add_parser(sub)
     calib_cmd.add_parser(sub)
     device_cmd.add_parser(sub)
+    move_cmd.add_parser(sub)  # tfg move (position mode)
+    link_cmds.add_parsers(sub)  # devices, monitor, flash, calib push/pull, bench link
     return parser
 
 

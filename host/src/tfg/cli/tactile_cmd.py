@@ -21,6 +21,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         src.add_argument("--sim", action="store_true", help="the simulated device (default)")
         src.add_argument("--flexitac", metavar="PORT", help="a FlexiTac board on PORT (2 Mbit/s)")
         src.add_argument("--replay", metavar="FILE", help="a recording (.npz)")
+        src.add_argument("--gripper", action="store_true",
+                         help="the virtual gripper in this process, grasping a tomato "
+                              "(frames over the host link)")
+        src.add_argument("--port", metavar="PORT",
+                         help="a TF-Gripper over the host link (or `tfg sim gripper`'s pty)")
         p.add_argument("--rows", type=int, default=16, help="FlexiTac rows (default 16)")
         p.add_argument("--cols", type=int, default=32,
                        help="FlexiTac columns, split into two pads (default 32)")
@@ -44,6 +49,8 @@ def _source(args: argparse.Namespace):
         return sources.FlexiTacDevice(args.flexitac, args.rows, args.cols)
     if args.replay:
         return sources.ReplaySource(args.replay)
+    if args.gripper or args.port:
+        return sources.LinkDevice(args.port)
     return sources.SimDevice()
 
 

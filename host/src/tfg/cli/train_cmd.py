@@ -37,11 +37,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                            description="Train a network on CPU.")
     train_sub = train.add_subparsers(dest="train_command", metavar="WHAT", required=True)
     fn = train_sub.add_parser(
-        "force-net", help="the force adaptation network, on SYNTHETIC stand-in data",
+        "force-net", help="the force adaptation network (synthetic stand-in or hil_sim data)",
         description="Train the force adaptation network (wrist view + tactile + proprio -> "
                     "target grip force, MSE) on the synthetic stand-in data set "
-                    "(tfg.nn.synthetic) until hil_sim produces demonstrations. Writes "
-                    "weights.pt (plain state_dict) and config.json (config + normalisation).")
+                    "(tfg.nn.synthetic, the default) or on hil_sim demonstrations (--data "
+                    "sim: scripted grasps of the five objects in the plant and tactile pad "
+                    "model, hil_sim.datasets.force_demos). Writes weights.pt (plain "
+                    "state_dict) and config.json (config + normalisation + data).")
     fn.add_argument("--out", type=Path, default=Path(DEFAULT_MODEL_DIR),
                     help=f"checkpoint directory (default {DEFAULT_MODEL_DIR})")
     fn.add_argument("--samples", type=_positive_int, default=4000,
@@ -55,13 +57,23 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                          "(float comparison only)")
     fn.add_argument("--threads", type=_positive_int, default=None,
                     help="torch CPU threads (default: torch's choice)")
+    fn.add_argument("--val-samples", type=_positive_int, default=1000,
+                    help="held-out samples for the reported RMSE (default 1000)")
+    fn.add_argument("--data", choices=("synthetic", "sim"), default="synthetic",
+                    help="training data: synthetic stand-in (default) or hil_sim "
+                         "demonstrations")
+    fn.add_argument("--workers", type=_positive_int, default=1,
+                    help="processes generating --data sim trials (default 1; same data "
+                         "for any count)")
     fn.set_defaults(run=_run_train)
 
     q = sub.add_parser(
         "quantize", help="int8 post-training quantization (+ optional QAT) of a checkpoint",
-        description="Calibrate on a synthetic draw, quantize to int8 (design/int8.md), run "
-                    "the integer reference over held-out data and report float vs int8 "
-                    "force error. Writes quantized.json beside the checkpoint.")
+        description="Calibrate on a draw of the data the checkpoint was trained on "
+                    "(synthetic or hil_sim demonstrations, from its config.json), quantize to "
+                    "int8 (design/int8.md), run the integer reference over held-out data and "
+                    "report float vs int8 force error. Writes quantized.json beside the "
+                    "checkpoint. (--qat-epochs fine-tunes on the synthetic set either way.)")
     q.add_argument("--model", type=Path, default=Path(DEFAULT_MODEL_DIR),
                    help=f"checkpoint directory (default {DEFAULT_MODEL_DIR})")
     q.add_argument("--calib-samples", type=_positive_int, default=1000)
@@ -91,7 +103,7 @@ def _run_train(args: argparse.Namespace) -> int:
     import torch
 
     from tfg.nn.model import ForceNetConfig
-    from tfg.nn.train import save_checkpoint, train
+    from tfg.nn.train import DATA_KINDS, save_checkpoint, train
 
     if args.threads:
         torch.set_num_threads(args.threads)
@@ -99,23 +111,36 @@ def _run_train(args: argparse.Namespace) -> int:
         raise ValueError(f"--lr must be > 0 (got {args.lr})")
     result = train(ForceNetConfig(attention=args.attention), samples=args.samples,
                    epochs=args.epochs, seed=args.seed, batch_size=args.batch_size, lr=args.lr,
-                   log=lambda line: print(line, file=sys.stderr))
+                   val_samples=args.val_samples, log=lambda line: print(line, file=sys.stderr),
+                   data_kind=args.data, workers=args.workers)
     command = (f"tfg train force-net --out {args.out} --samples {args.samples} "
                f"--epochs {args.epochs} --seed {args.seed} --batch-size {args.batch_size} "
                f"--lr {args.lr} --attention {args.attention}")
+    if args.data != "synthetic":  # the default stays out of the recorded command
+        command += f" --data {args.data}"
     save_checkpoint(result.model, args.out, {
-        "command": command, "data": "synthetic stand-in (tfg.nn.synthetic)",
+        "command": command, "data": DATA_KINDS[args.data], "data_kind": args.data,
         "samples": args.samples, "epochs": args.epochs, "seed": args.seed,
         "final_train_loss": round(result.train_loss[-1], 6),
-        "val_rmse_N": round(result.val_rmse_N, 4)})
-    print(f"trained in {result.seconds:.1f} s: held-out float RMSE {result.val_rmse_N:.3f} N; "
-          f"wrote {args.out}")
+        "val_rmse_N": round(result.val_rmse_N, 4),
+        "val_per_task_rmse_N": {k: round(v, 4) for k, v in
+                                result.val_per_task_rmse_N.items()}})
+    per_task = ", ".join(f"{k} {v:.3f}" for k, v in result.val_per_task_rmse_N.items())
+    print(f"trained in {result.seconds:.1f} s on {DATA_KINDS[args.data]}: held-out float RMSE "
+          f"{result.val_rmse_N:.3f} N ({per_task}); wrote {args.out}")
     return 0
 
 
 def _run_quantize(args: argparse.Namespace) -> int:
-    from tfg.nn import quantize, synthetic
-    from tfg.nn.train import VALIDATION_SEED_OFFSET, load_checkpoint, load_config, save_checkpoint
+    from tfg.nn import quantize
+    from tfg.nn.train import (
+        DATA_KINDS,
+        VALIDATION_SEED_OFFSET,
+        load_checkpoint,
+        load_config,
+        make_data,
+        save_checkpoint,
+    )
 
     model = load_checkpoint(args.model)
     _, doc = load_config(args.model)
@@ -131,9 +156,14 @@ def _run_quantize(args: argparse.Namespace) -> int:
         training["qat"] = {"epochs": args.qat_epochs,
                            "final_loss": round(qat_losses[-1], 6)}
         save_checkpoint(model, args.model, training)
-    qmodel = quantize.quantize_checkpoint(model, args.model, args.calib_samples, seed)
-    held_out = synthetic.generate(args.eval_samples, seed + VALIDATION_SEED_OFFSET)
+    data_kind = str(training.get("data_kind", "synthetic"))
+    if data_kind == "synthetic":
+        qmodel = quantize.quantize_checkpoint(model, args.model, args.calib_samples, seed)
+    else:  # calibrate on the data the model was trained for (a draw it never saw)
+        qmodel = _quantize_on(model, args.model, data_kind, args.calib_samples, seed)
+    held_out = make_data(data_kind, args.eval_samples, seed + VALIDATION_SEED_OFFSET)
     report = quantize.evaluate(qmodel, model, held_out)
+    qmodel.doc["meta"]["evaluation_data"] = DATA_KINDS[data_kind]
     qmodel.doc["meta"]["evaluation"] = {
         "samples": report.samples, "seed": seed + VALIDATION_SEED_OFFSET,
         "float_rmse_N": round(report.float_rmse_N, 4),
@@ -153,6 +183,20 @@ def _run_quantize(args: argparse.Namespace) -> int:
               f" (float vs label {report.float_rmse_N:.3f} N, int8 vs label "
               f"{report.int8_rmse_N:.3f} N); wrote {path}")
     return 0
+
+
+def _quantize_on(model, model_dir: Path, data_kind: str, samples: int, seed: int):
+    """PTQ of ``model`` calibrated on ``samples`` of ``data_kind`` (not the synthetic draw)."""
+    from tfg.nn import quantize
+    from tfg.nn.train import DATA_KINDS, WEIGHTS_FILE, make_data, to_tensors
+
+    calib_seed = seed + quantize.CALIBRATION_SEED_OFFSET
+    data = to_tensors(make_data(data_kind, samples, calib_seed))
+    meta: dict = {"calibration": {"samples": samples, "seed": calib_seed,
+                                  "data": DATA_KINDS[data_kind]}}
+    if (model_dir / WEIGHTS_FILE).exists():
+        meta["weights_sha256"] = quantize.file_sha256(model_dir / WEIGHTS_FILE)
+    return quantize.build_qmodel(model, quantize.calibrate(model, data), meta)
 
 
 def _run_export(args: argparse.Namespace) -> int:

@@ -35,10 +35,14 @@ class PickReport:
     trace_t_s: list[float] = field(default_factory=list, repr=False)
     trace_true_N: list[float] = field(default_factory=list, repr=False)
     trace_est_N: list[float] = field(default_factory=list, repr=False)
+    tact_t_s: list[float] = field(default_factory=list, repr=False)
+    tact_sum: list[tuple[int, int]] = field(default_factory=list, repr=False)
+    tactile_onsets: int = 0  # contact onsets the firmware handed to the grasp (count)
+    tact_sum_peak: int = 0   # largest telemetry tact_sum, both pads together (counts)
 
     def as_dict(self) -> dict:
         d = asdict(self)
-        for k in ("trace_t_s", "trace_true_N", "trace_est_N"):
+        for k in ("trace_t_s", "trace_true_N", "trace_est_N", "tact_t_s", "tact_sum"):
             d.pop(k)
         return d
 
@@ -50,6 +54,8 @@ class PickReport:
             f"outcome: {self.outcome.upper()}",
             f"peak force {self.peak_force_N:.2f} N, tracking error {self.tracking_rms_N:.2f} N RMS "
             f"while holding, slip {self.slip_mm:.2f} mm",
+            f"tactile: peak sum {self.tact_sum_peak} counts, {self.tactile_onsets} onsets "
+            f"handed to the grasp",
         ])
 
 
@@ -72,9 +78,12 @@ def run_pick(kind: str = "tomato", seed: int = 1, force_N: float | None = None,
     gripper = Gripper(transport)
     gripper.connect()
     states: list[str] = []
+    tact: tuple[list[float], list[tuple[int, int]]] = ([], [])
 
     def on_state(s) -> None:
         last_est[0] = s.force_N
+        tact[0].append(s.t_s)
+        tact[1].append(tuple(s.tact_sum))
         name = s.grasp_state
         if not states or states[-1] != name:
             states.append(name)
@@ -107,25 +116,36 @@ def run_pick(kind: str = "tomato", seed: int = 1, force_N: float | None = None,
         outcome = "held"
     held = [f for t, f in zip(trace[0], trace[1], strict=True) if t_hold0 <= t <= t_hold1]
     rms = (sum((f - target) ** 2 for f in held) / len(held)) ** 0.5 if held else float("nan")
+    bridge = rig.tactile.fw_tactile.bridge() if rig.tactile is not None else {}
+    onsets = int(bridge.get("onsets_used", 0))
+    peak = max((a + b for a, b in tact[1]), default=0)
     return PickReport(kind, obj.width_m * 1e3, target, outcome, out.peak_force_N, rms,
-                      out.slip_m * 1e3, states, *trace)
+                      out.slip_m * 1e3, states, *trace, *tact, onsets, peak)
 
 
 def plot_pick(report: PickReport, path: str) -> None:
-    """Force over time (true from the plant, estimated by the firmware) as a PNG."""
+    """Force over time (true from the plant, estimated by the firmware) and, below it on the
+    same time axis, the tactile sum of each pad from state telemetry, as a PNG."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(8, 3.5))
+    fig, (ax, tx) = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True,
+                                 gridspec_kw={"height_ratios": [3, 2]})
     ax.plot(report.trace_t_s, report.trace_true_N, label="true grip force (plant)")
     ax.plot(report.trace_t_s, report.trace_est_N, label="firmware estimate (telemetry)", lw=0.8)
     ax.axhline(report.target_N, ls="--", c="k", lw=0.8, label="target")
-    ax.set_xlabel("simulated time [s]")
     ax.set_ylabel("force [N]")
-    ax.set_title(f"{report.object_kind}: {report.outcome}")
+    ax.set_title(f"{report.object_kind}: {report.outcome}; {report.tactile_onsets} tactile "
+                 f"onsets to the grasp")
     ax.legend(loc="best", fontsize=8)
+    if report.tact_sum:
+        for pad, name in enumerate(("left pad", "right pad")):
+            tx.plot(report.tact_t_s, [s[pad] for s in report.tact_sum], lw=0.9, label=name)
+        tx.legend(loc="best", fontsize=8)
+    tx.set_xlabel("simulated time [s]")
+    tx.set_ylabel("tactile sum [counts]")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

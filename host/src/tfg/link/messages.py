@@ -19,9 +19,9 @@ from tfg.link.codec import F, LinkError, Message, MsgClass, MsgSpec
 
 PROTO_VERSION = 1
 """Protocol version in every frame header and in the handshake."""
-SCHEMA_HASH = 0x9DF93E01
+SCHEMA_HASH = 0xA8380B63
 """First 4 bytes (little-endian) of SCHEMA_SHA256: the handshake compares it."""
-SCHEMA_SHA256 = "013ef99d57a0e80cd3d49da1e8d9b6a6d500db1fb585d534708e24987d76b8d1"
+SCHEMA_SHA256 = "630b38a85687529933c62d506dd8e1e581aba3672f1e90e3a9e80dc3d4a5c00e"
 """SHA-256 of the canonical JSON of the schema's wire content (not its doc strings)."""
 MAX_PAYLOAD = 320
 """Longest payload of any frame (bytes)."""
@@ -57,6 +57,7 @@ class Err(IntEnum):
     LINK_ARG = 130
     LINK_DUPLICATE = 131
     LINK_STALE = 132
+    LINK_UNSUPPORTED = 133
     DEV_RESULT_FAIL = 201
     DEV_INSTRUCTION = 202
     DEV_CRC = 203
@@ -67,6 +68,7 @@ class Err(IntEnum):
     DEV_ALERT = 210
     GRIP_FEEDBACK = 220
     GRIP_HOST_TIMEOUT = 221
+    GRIP_FAULT_ACTIVE = 222
     LIMIT_FORCE = 300
     LIMIT_FORCE_FLOOR = 301
     LIMIT_WIDTH = 302
@@ -92,9 +94,14 @@ class Err(IntEnum):
     CAL_CORRUPT = 504
     CAL_MISSING = 505
     NVM_IO = 506
+    CAL_STAGE_LENGTH = 507
+    CAL_STAGE_CRC = 508
+    CAL_STAGE_ID = 509
     GRASP_STATE = 520
     GRASP_NOT_READY = 521
     GRASP_ARG = 522
+    GRASP_MODE = 523
+    GRASP_BLOCKED = 524
     ASSERT = 900
 
 
@@ -124,6 +131,7 @@ ERR_DOC: dict[int, str] = {
     Err.LINK_ARG: "output buffer too small or bad arguments",
     Err.LINK_DUPLICATE: "sequence number already seen: not executed again",
     Err.LINK_STALE: "sequence number older than the duplicate window",
+    Err.LINK_UNSUPPORTED: "command not offered by this build (e.g. no bootloader)",
     Err.DEV_RESULT_FAIL: "servo could not process the instruction",
     Err.DEV_INSTRUCTION: "undefined instruction, or ACTION without REG_WRITE",
     Err.DEV_CRC: "servo saw a CRC error in our packet",
@@ -134,6 +142,7 @@ ERR_DOC: dict[int, str] = {
     Err.DEV_ALERT: "alert bit set: read Hardware Error Status (addr 70)",
     Err.GRIP_FEEDBACK: "servo feedback missing or stale (bus fault, servo lost)",
     Err.GRIP_HOST_TIMEOUT: "host not heard within its watchdog timeout",
+    Err.GRIP_FAULT_ACTIVE: "clear_faults refused: the fault's cause is still present",
     Err.LIMIT_FORCE: "force request above the active ceiling",
     Err.LIMIT_FORCE_FLOOR: "force request below the smallest commandable force",
     Err.LIMIT_WIDTH: "width request outside the soft jaw limits",
@@ -159,9 +168,14 @@ ERR_DOC: dict[int, str] = {
     Err.CAL_CORRUPT: "stored record damaged (magic, length or CRC)",
     Err.CAL_MISSING: "no calibration record stored",
     Err.NVM_IO: "non-volatile storage read, erase or program failed",
+    Err.CAL_STAGE_LENGTH: "staged blob: chunk out of order, gaps, or wrong length",
+    Err.CAL_STAGE_CRC: "staged blob: CRC-32 differs from the one committed",
+    Err.CAL_STAGE_ID: "staged blob: calib_id differs from the one committed",
     Err.GRASP_STATE: "command not allowed in the present grasp state",
     Err.GRASP_NOT_READY: "servos not running (bring-up, fault)",
     Err.GRASP_ARG: "command argument invalid",
+    Err.GRASP_MODE: "command belongs to another control mode (move_to in FORCE)",
+    Err.GRASP_BLOCKED: "position move stopped short of its target (in the way)",
     Err.ASSERT: "internal invariant violated",
 }
 """What each error code means (one line, from tfg_err.h)."""
@@ -233,6 +247,10 @@ class EventKind(IntEnum):
     """tactile baseline captured (code != 0: refused)"""
     CALIB_COMMITTED = 7
     """a calibration blob was stored; value = calib_id"""
+    MOVE_DONE = 8
+    """a position move (move_to) ended; code = OK (arrived) or GRASP_BLOCKED (stopped short,
+    pressing at most its ceiling); value = width_um
+    """
 
 
 class Fault(IntFlag):
@@ -673,6 +691,8 @@ class HelloReply(Message):
     capabilities: what this unit offers
     max_payload (bytes): largest payload the device accepts
     control_period_us (us): control loop period
+    uptime_ms (ms): time since the firmware started (wraps after 49 days); less than before a
+        reconnect: it restarted
     """
 
     SPEC: ClassVar[MsgSpec] = MsgSpec(
@@ -690,6 +710,7 @@ class HelloReply(Message):
             F("capabilities", "u32", flags=Capability),
             F("max_payload", "u16", unit="bytes"),
             F("control_period_us", "u16", unit="us"),
+            F("uptime_ms", "u32", unit="ms"),
         ), max_len=320, reply_id=None, extensible=True)
 
     proto_version: int = 0
@@ -705,6 +726,7 @@ class HelloReply(Message):
     capabilities: Capability = Capability(0)
     max_payload: int = 0
     control_period_us: int = 0
+    uptime_ms: int = 0
 
 
 @dataclass

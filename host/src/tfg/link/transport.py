@@ -38,6 +38,11 @@ class Transport:
     def close(self) -> None:
         pass
 
+    def reopen(self, timeout_s: float) -> bool:
+        """After TransportClosed: open the same port again, waiting up to timeout_s (wall
+        clock) for it to come back. True once open; False if it did not come back."""
+        return False
+
     def __enter__(self) -> Transport:
         return self
 
@@ -48,14 +53,36 @@ class Transport:
 class SerialTransport(Transport):
     """A serial port or pty path, or any pyserial URL (``loop://`` for tests)."""
 
+    #: How often reopen() tries while waiting for the port to come back (s).
+    REOPEN_POLL_S = 0.05
+
     def __init__(self, port: str, baud_bps: int = 115200) -> None:
+        self.port = port
+        self.baud_bps = baud_bps
+        self._ser = self._open()
+
+    def _open(self):
         import serial
 
         try:
-            self._ser = serial.serial_for_url(port, baudrate=baud_bps, timeout=0)
+            return serial.serial_for_url(self.port, baudrate=self.baud_bps, timeout=0)
         except (serial.SerialException, OSError) as exc:
-            raise TransportClosed(f"cannot open {port}: {exc}") from exc
-        self.port = port
+            raise TransportClosed(f"cannot open {self.port}: {exc}") from exc
+
+    def reopen(self, timeout_s: float) -> bool:
+        try:
+            self._ser.close()
+        except Exception:  # noqa: BLE001 - the old handle is dead whatever it says
+            pass
+        end = time.monotonic() + max(0.0, timeout_s)
+        while True:
+            try:
+                self._ser = self._open()
+                return True
+            except TransportClosed:
+                if time.monotonic() >= end:
+                    return False
+                time.sleep(self.REOPEN_POLL_S)
 
     def write(self, data: bytes) -> None:
         import serial

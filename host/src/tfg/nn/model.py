@@ -5,7 +5,7 @@ Two parts with one training graph:
 
 - host side, :class:`~tfg.nn.visual_encoder.VisualEncoder`: wrist image [3][32][32] ->
   K visual tokens [D][K], run at camera rate (30 Hz) and streamed to the gripper as int8;
-- MCU side, :class:`ForceNet` minus the encoder: tactile tokenizer (two 3x3 stride-2
+- MCU side, :class:`ForceNet` minus the encoder: tactile tokenizer (two 2x2 stride-2
   convolutions over 4 channels: both pads now and their change over ``history_ms``),
   one joint-attention layer over the 16 tactile + K visual tokens, proprioception
   embedding, and an MLP head giving the target grip force in newtons.
@@ -23,10 +23,11 @@ it costs ~1.2k MACs against ~36k for full self-attention over the same tokens
 (:func:`mac_count`), and the network's single scalar output needs only one query.
 "full" (multi-token self-attention, then mean pooling) is kept, float only, for
 comparison; it has no int8 export. Measured on the synthetic stand-in (4,000 samples,
-30 epochs, seed 0): held-out float RMSE 0.28 N with the single query (39k MACs, a
-20-element softmax) vs 0.21 N with full attention (72k MACs, 400 softmax elements);
-below the gripper's ~0.2 N force resolution the difference does not pay for twice
-the MCU time.
+30 epochs, seed 0) with the earlier 3x3/2 tokenizer: held-out float RMSE 0.28 N with
+the single query (39k MACs, a 20-element softmax) vs 0.21 N with full attention (72k
+MACs, 400 softmax elements); below the gripper's ~0.2 N force resolution the
+difference does not pay for twice the MCU time. The shipped 2x2/2 tokenizer with the
+single query: 0.19 N at 19k MACs.
 
 Tensor layouts follow the C executor: channels first, tokens as [D][N] (a conv output
 [D][4][4] is directly 16 tactile tokens).
@@ -72,9 +73,13 @@ class ForceNetConfig:
     history_ms: int = 20
     conv1_channels: int = 8
     token_dim: int = 16
-    kernel: int = 3
+    # 2x2 stride 2, no padding: each token sees its own 4x4 taxels. Against the earlier
+    # 3x3/2 with padding 1 it halves the tokenizer's MACs (16k vs 37k), needs no padded
+    # windows, and on the synthetic stand-in it fits better (held-out float RMSE 0.19 N
+    # vs 0.28 N, same seed and samples): the MCU's 1 ms budget (issue 6) is what chose it.
+    kernel: int = 2
     stride: int = 2
-    padding: int = 1
+    padding: int = 0
     image_size: int = 32
     visual_channels: tuple[int, int] = (8, 16)
     visual_tokens: int = 4
@@ -131,7 +136,7 @@ class ForceNetConfig:
 
 
 class TactileTokenizer(nn.Module):
-    """Two 3x3 stride-2 convs: [B][4][16][16] normalised -> tokens [B][D][16]."""
+    """Two k x k stride-s convs (2x2/2): [B][4][16][16] normalised -> tokens [B][D][16]."""
 
     def __init__(self, cfg: ForceNetConfig) -> None:
         super().__init__()

@@ -45,6 +45,41 @@ class Tensors:
                        self.force_N[index])
 
 
+DATA_KINDS = {
+    "synthetic": "synthetic stand-in (tfg.nn.synthetic)",
+    "sim": "hil_sim demonstrations (hil_sim.datasets.force_demos)",
+}
+"""Training data sets by ``--data`` name, with the description recorded in config.json."""
+
+
+def make_data(kind: str, n: int, seed: int, workers: int = 1) -> synthetic.SyntheticBatch:
+    """``n`` samples of data set ``kind`` (see DATA_KINDS); both give the same arrays.
+
+    "sim" runs scripted grasps in the plant + tactile pad model (about 10 ms of CPU per
+    sample; ``workers`` processes share the trials, same result for any count)."""
+    if kind == "synthetic":
+        return synthetic.generate(n, seed)
+    if kind == "sim":
+        from hil_sim.datasets import force_demos
+
+        demos = force_demos.generate(n, seed, workers=workers)
+        return synthetic.SyntheticBatch(task=demos.task, tactile_now=demos.tactile_now,
+                                        tactile_prev=demos.tactile_prev, image=demos.image,
+                                        proprio=demos.proprio, force_N=demos.force_N,
+                                        slip=demos.slip)
+    raise ValueError(f"unknown data set {kind!r} (choose from {', '.join(DATA_KINDS)})")
+
+
+def per_task_rmse_N(model: ForceNet, batch: synthetic.SyntheticBatch) -> dict[str, float]:
+    """Float RMS force error [N] of ``model`` per task of ``batch`` (tasks present only)."""
+    data = to_tensors(batch)
+    model.eval()
+    with torch.no_grad():
+        err = (model(data.tactile, data.image, data.proprio) - data.force_N).double().numpy()
+    return {name: float(np.sqrt(np.mean(err[batch.task == k] ** 2)))
+            for k, name in enumerate(synthetic.TASKS) if np.any(batch.task == k)}
+
+
 def to_tensors(batch: synthetic.SyntheticBatch) -> Tensors:
     """Float tensors of a generated batch (raw units kept: the model normalises)."""
     return Tensors(
@@ -81,6 +116,7 @@ class TrainResult:
     model: ForceNet
     train_loss: list[float]  # mean normalised MSE per epoch
     val_rmse_N: float
+    val_per_task_rmse_N: dict[str, float]
     seconds: float
     samples: int
     epochs: int
@@ -97,14 +133,16 @@ def rmse_N(model: ForceNet, data: Tensors) -> float:
 
 def train(cfg: ForceNetConfig | None = None, samples: int = 4000, epochs: int = 30,
           seed: int = 0, batch_size: int = 128, lr: float = 5e-3, val_samples: int = 1000,
-          log: Callable[[str], None] | None = None) -> TrainResult:
-    """Train on ``samples`` synthetic instants; RMSE on a held-out synthetic draw."""
+          log: Callable[[str], None] | None = None, data_kind: str = "synthetic",
+          workers: int = 1) -> TrainResult:
+    """Train on ``samples`` instants of ``data_kind``; RMSE on a held-out draw of it."""
     if samples < 2 or epochs < 1 or batch_size < 1:
         raise ValueError("need samples >= 2, epochs >= 1 and batch size >= 1")
     start = time.perf_counter()
     torch.manual_seed(seed)
-    data = to_tensors(synthetic.generate(samples, seed))
-    val = to_tensors(synthetic.generate(val_samples, seed + VALIDATION_SEED_OFFSET))
+    data = to_tensors(make_data(data_kind, samples, seed, workers))
+    val_batch = make_data(data_kind, val_samples, seed + VALIDATION_SEED_OFFSET, workers)
+    val = to_tensors(val_batch)
     cfg = replace(cfg or ForceNetConfig(), norm=compute_normalisation(data))
     model = ForceNet(cfg)
     opt = torch.optim.Adam(model.parameters(), lr=lr)
@@ -131,6 +169,7 @@ def train(cfg: ForceNetConfig | None = None, samples: int = 4000, epochs: int = 
         if log:
             log(f"epoch {epoch + 1}/{epochs}: loss {losses[-1]:.4f}")
     return TrainResult(model=model, train_loss=losses, val_rmse_N=rmse_N(model, val),
+                       val_per_task_rmse_N=per_task_rmse_N(model, val_batch),
                        seconds=time.perf_counter() - start, samples=samples, epochs=epochs,
                        seed=seed)
 

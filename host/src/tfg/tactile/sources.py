@@ -120,3 +120,63 @@ class ReplaySource:
             if f.t_us - t0 > seconds * 1e6:
                 break
             yield f
+
+
+class LinkDevice:
+    """Tactile frames of a TF-Gripper over the host link (``tactile_chunk`` telemetry): a
+    board or ``tfg sim gripper`` on ``port``, or, with port None, the virtual gripper in
+    this process (host-compiled firmware + plant + a cherry tomato, pads rendered from the
+    plant's contact). grasp: close on the object first (3 N), so the pads show something.
+    decimation: a frame every N scans (~540 scans/s)."""
+
+    def __init__(self, port: str | None = None, grasp: bool = True,
+                 decimation: int = 10) -> None:
+        from tfg.gripper import Gripper
+        from tfg.link.transport import LockstepTransport, SerialTransport
+
+        if port is None:
+            from hil_sim.virtual_gripper import build_rig
+
+            self.transport = LockstepTransport(build_rig("tomato"))
+            self.name = "virtual gripper (firmware + plant + tomato)"
+        else:
+            self.transport = SerialTransport(port)
+            self.name = f"TF-Gripper on {port}"
+        # A port's clock is the wall clock: a simulated gripper on a busy host answers late.
+        self.gripper = Gripper(self.transport, reply_timeout_s=0.1 if port is None else 0.5)
+        self.gripper.connect()
+        self.gripper.configure_telemetry(100.0, 0, tactile_decimation=decimation)
+        self.grasp = grasp
+        self.rows, self.cols, self.pads = 16, 16, 2
+
+    def _features(self) -> list[dict] | None:
+        s = self.gripper._latest
+        if s is None:
+            return None
+        return [{"total_counts": s.tact_sum[p], "area_taxels": s.tact_contact_taxels[p],
+                 "peak_counts": 0, "centroid_row": s.tact_centroid[p][0],
+                 "centroid_col": s.tact_centroid[p][1],
+                 "slip_permille": int(round(s.slip_score * 1000)), "d_total_permille": 0,
+                 "n_saturated": 0} for p in range(self.pads)]
+
+    def frames(self, seconds: float, stream: TactileStream | None = None
+               ) -> Iterator[TactileFrame]:
+        g = self.gripper
+        end = g.t.clock() + seconds
+        if self.grasp:
+            g.wait(min(0.2, seconds / 4))
+            g.grasp(3.0, 5.0, 20.0, 25.0)
+            self.grasp = False
+        while g.t.clock() < end:
+            g.poll(0.01)
+            for e in g.events():
+                if stream is not None:
+                    # Tactile faults name their pad in value (firmware/app/tactile_link.h).
+                    pad = (e.value >> 16) & 0xFF if e.kind.name.startswith("FAULT") else 0xFF
+                    stream.add_event(e.t_event_us, 0, e.kind.name, -1 if pad == 0xFF else pad,
+                                     code=int(e.code))
+            for f in g.tactile_frames():
+                if f.processed.shape != (self.pads, self.rows, self.cols):
+                    self.rows, self.cols = f.processed.shape[1:]
+                f.features = self._features()
+                yield f

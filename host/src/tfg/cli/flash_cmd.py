@@ -1,0 +1,218 @@
+# SPDX-License-Identifier: Apache-2.0
+"""``tfg flash IMAGE``: check a firmware image (ELF, BIN or Intel HEX; its size against the
+flash budget), then run openocd, st-flash or dfu-util to write it (``--dry-run`` prints the
+command instead). With ``--port`` and dfu-util, the running firmware is first asked to restart
+into its ROM bootloader."""
+
+from __future__ import annotations
+
+import argparse
+import shlex
+import shutil
+import struct
+import subprocess
+from dataclasses import dataclass
+from pathlib import Path
+
+FLASH_BASE = 0x08000000
+"""Where the STM32F405 runs the image from (its internal flash)."""
+FLASH_BUDGET_B = 256 * 1024
+"""Flash the image may use: TFG_FLASH_BUDGET_KB of firmware/ports/stm32f405/CMakeLists.txt."""
+TOOLS = ("openocd", "st-flash", "dfu-util")
+INSTALL = {
+    "openocd": "apt install openocd",
+    "st-flash": "apt install stlink-tools",
+    "dfu-util": "apt install dfu-util",
+}
+
+
+@dataclass(frozen=True)
+class Image:
+    """A checked firmware image."""
+
+    path: Path
+    kind: str  # "elf", "bin" or "hex"
+    size_B: int  # bytes that go into flash
+    base: int  # lowest flash address written
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "flash",
+        help="write a firmware image to the gripper (openocd / st-flash / dfu-util)",
+        description="Check IMAGE (ELF, BIN or HEX; it must fit the flash budget and start at "
+        f"0x{FLASH_BASE:08X}), then write it with the chosen tool.",
+    )
+    p.add_argument("image", help="tfg_fw.elf, tfg_fw.bin or tfg_fw.hex (build/stm32/ports/...)")
+    p.add_argument(
+        "--tool",
+        choices=TOOLS,
+        default="openocd",
+        help="openocd (ST-LINK, default), st-flash (ST-LINK), dfu-util (USB DFU)",
+    )
+    p.add_argument(
+        "--port",
+        default=None,
+        help="with dfu-util: ask the firmware on this port to enter its bootloader",
+    )
+    p.add_argument("--dry-run", action="store_true", help="print the command, do not run it")
+    p.set_defaults(run=_run)
+
+
+def _elf_flash_size(data: bytes) -> tuple[int, int]:
+    """(bytes loaded into flash, lowest flash address) of an ARM ELF32 image."""
+    if data[4] != 1 or data[5] != 1:
+        raise ValueError("not a 32-bit little-endian ELF (the STM32F405 image is ELF32 LSB)")
+    (e_machine,) = struct.unpack_from("<H", data, 18)
+    if e_machine != 40:
+        raise ValueError(f"ELF for machine {e_machine}, not ARM (40): not a gripper image")
+    (phoff,) = struct.unpack_from("<I", data, 28)
+    phentsize, phnum = struct.unpack_from("<HH", data, 42)
+    total, low = 0, None
+    for i in range(phnum):
+        p_type, _off, _vaddr, paddr, filesz = struct.unpack_from(
+            "<IIIII", data, phoff + i * phentsize
+        )
+        if p_type == 1 and filesz > 0:  # PT_LOAD: bytes stored at their load (flash) address
+            if not FLASH_BASE <= paddr < FLASH_BASE + 0x100000:
+                raise ValueError(f"loads at 0x{paddr:08X}, outside the flash at 0x{FLASH_BASE:08X}")
+            total = max(total, paddr + filesz - FLASH_BASE)
+            low = paddr if low is None else min(low, paddr)
+    if low is None:
+        raise ValueError("ELF has nothing to load")
+    return total - (low - FLASH_BASE), low
+
+
+def _hex_flash_size(text: str) -> tuple[int, int]:
+    """(span of flash bytes written, lowest address) of an Intel HEX image."""
+    upper, low, high = 0, None, 0
+    for n, line in enumerate(text.splitlines(), 1):
+        line = line.strip()
+        if not line:
+            continue
+        try:
+            raw = bytes.fromhex(line[1:]) if line[0] == ":" else b""
+        except ValueError:
+            raw = b""
+        if len(raw) < 5 or len(raw) != raw[0] + 5 or sum(raw) & 0xFF:
+            raise ValueError(f"line {n} is not a valid Intel HEX record")
+        count, addr, rtype = raw[0], (raw[1] << 8) | raw[2], raw[3]
+        if rtype == 0 and count:
+            a = upper + addr
+            low = a if low is None else min(low, a)
+            high = max(high, a + count)
+        elif rtype == 4:
+            upper = ((raw[4] << 8) | raw[5]) << 16
+        elif rtype == 1:
+            break
+    if low is None:
+        raise ValueError("HEX file has no data records")
+    return high - low, low
+
+
+def check_image(path: str | Path) -> Image:
+    """Read and check an image; ValueError (one line) if it is not one we can flash."""
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"{path}: no such file (build it: cmake --build build/stm32)")
+    data = path.read_bytes()
+    suffix = path.suffix.lower()
+    try:
+        if data[:4] == b"\x7fELF":
+            kind, (size, base) = "elf", _elf_flash_size(data)
+        elif suffix == ".hex" or data[:1] == b":":
+            kind, (size, base) = "hex", _hex_flash_size(data.decode("ascii"))
+        elif suffix == ".bin":
+            if len(data) < 8:
+                raise ValueError("too short to hold a vector table")
+            sp, reset = struct.unpack_from("<II", data, 0)
+            in_flash = FLASH_BASE <= reset < FLASH_BASE + 0x100000
+            if not 0x20000000 <= sp <= 0x20020000 or not in_flash:
+                raise ValueError(
+                    f"does not start with an STM32F405 vector table (SP "
+                    f"0x{sp:08X}, reset 0x{reset:08X})"
+                )
+            kind, size, base = "bin", len(data), FLASH_BASE
+        else:
+            raise ValueError("not an ELF, a .bin or an Intel .hex image")
+    except (struct.error, IndexError, UnicodeDecodeError):
+        raise ValueError(f"{path}: truncated or damaged image") from None
+    except ValueError as exc:
+        raise ValueError(f"{path}: {exc}") from None
+    if size > FLASH_BUDGET_B:
+        raise ValueError(
+            f"{path}: {size} bytes do not fit the {FLASH_BUDGET_B // 1024} KB flash budget"
+        )
+    if base != FLASH_BASE:
+        raise ValueError(
+            f"{path}: starts at 0x{base:08X}, the firmware runs from 0x{FLASH_BASE:08X}"
+        )
+    return Image(path, kind, size, base)
+
+
+def flash_command(img: Image, tool: str) -> list[str]:
+    """The exact command line that writes img with tool."""
+    p = str(img.path)
+    if tool == "openocd":
+        where = "" if img.kind != "bin" else f" 0x{FLASH_BASE:08X}"
+        return [
+            "openocd",
+            "-f",
+            "interface/stlink.cfg",
+            "-f",
+            "target/stm32f4x.cfg",
+            "-c",
+            f"program {p}{where} verify reset exit",
+        ]
+    if tool == "st-flash":
+        if img.kind == "elf":
+            raise ValueError(
+                "st-flash writes .bin or .hex, not ELF: use "
+                f"{img.path.with_suffix('.bin')} or --tool openocd"
+            )
+        if img.kind == "hex":
+            return ["st-flash", "--reset", "--format", "ihex", "write", p]
+        return ["st-flash", "--reset", "write", p, f"0x{FLASH_BASE:08X}"]
+    if img.kind != "bin":
+        raise ValueError(
+            f"dfu-util writes .bin images, not {img.kind.upper()}: use "
+            f"{img.path.with_suffix('.bin')}"
+        )
+    return ["dfu-util", "-a", "0", "-s", f"0x{FLASH_BASE:08X}:leave", "-D", p]
+
+
+def _enter_bootloader(port: str) -> None:
+    from tfg.cli import device_cmd
+    from tfg.gripper import CommandRefused
+
+    with device_cmd._session(port) as g:
+        try:
+            g.reboot(bootloader=True)
+        except CommandRefused as exc:
+            raise RuntimeError(f"{port}: {exc}") from None
+
+
+def _run(args: argparse.Namespace) -> int:
+    img = check_image(args.image)
+    cmd = flash_command(img, args.tool)
+    if args.port is not None and args.tool != "dfu-util":
+        raise ValueError("--port is for --tool dfu-util (ST-LINK tools do not need the link)")
+    if args.dry_run:
+        if args.port:
+            print(f"# first: bootloader command to the firmware on {args.port}")
+        print(shlex.join(cmd))
+        return 0
+    if shutil.which(cmd[0]) is None:
+        raise RuntimeError(
+            f"{cmd[0]} not found on PATH: install it ({INSTALL[cmd[0]]}) or pick another --tool"
+        )
+    print(
+        f"{img.path}: {img.kind.upper()}, {img.size_B} bytes of "
+        f"{FLASH_BUDGET_B // 1024} KB; running: {shlex.join(cmd)}"
+    )
+    if args.port:
+        _enter_bootloader(args.port)
+    done = subprocess.run(cmd, check=False)
+    if done.returncode != 0:
+        raise RuntimeError(f"{cmd[0]} failed (exit {done.returncode}): see its output above")
+    return 0

@@ -1,0 +1,140 @@
+# SPDX-License-Identifier: Apache-2.0
+"""Position mode end to end: Gripper.set_mode / move_to / wait_move over the link, the real
+firmware in lockstep with the simulated servos (libtfg_fw, `make build`).
+
+Tolerances: arrival within 0.3 mm of the target (the firmware's arrive tolerance is 0.2 mm, plus
+the encoder's 13 um per count per finger). A move blocked by a 3 N/mm part with a 2 N ceiling
+(speed limited by the firmware to 2.5 mm/s per N of ceiling: 5 mm/s) presses at most 2.3 N at
+the impact (the fingers' momentum; 2.16 N measured) and holds at most 2.05 N once it has let go
+and pressed again from below (1.9 N measured)."""
+
+from __future__ import annotations
+
+import pytest
+
+from tfg.gripper import CommandRefused, Gripper
+from tfg.link.messages import Err
+from tfg.link.transport import LockstepTransport
+
+ARRIVE_TOL_MM = 0.3
+CEILING_N = 2.0
+PEAK_TOL_N = 0.3
+HOLD_TOL_N = 0.05
+
+
+@pytest.fixture
+def rig():
+    from hil_sim.lockstep import FirmwareNotBuilt
+
+    try:
+        from hil_sim.scenarios.grip_rig import GripRig
+
+        return GripRig()
+    except FirmwareNotBuilt as exc:
+        pytest.fail(str(exc))
+
+
+def _gripper(rig, on_advance=None) -> Gripper:
+    g = Gripper(LockstepTransport(rig, on_advance=on_advance))
+    g.connect()
+    return g
+
+
+def test_move_to_40_then_20_mm_arrives_within_the_tolerance(rig):
+    g = _gripper(rig)
+    g.set_mode("position")
+    for target in (40.0, 20.0):
+        g.move_to(target, speed_mm_s=20.0)
+        r = g.wait_move(5.0)
+        assert r.arrived, f"move to {target} mm ended blocked at {r.width_mm} mm"
+        assert abs(r.width_mm - target) <= ARRIVE_TOL_MM
+        assert abs(rig.true_width_um() / 1000 - target) <= ARRIVE_TOL_MM
+        assert g.state().force_N < 0.5  # nothing between the fingers: no squeeze
+
+
+def test_move_onto_an_object_is_blocked_and_presses_at_most_the_ceiling(rig):
+    peak = {"N": 0.0}
+
+    def probe(r) -> None:
+        peak["N"] = max(peak["N"], r.true_force_N())
+
+    g = _gripper(rig, probe)
+    rig.spring_object(30000, 3000.0)  # 30 mm, 3 N/mm per side: a firm fruit
+    g.set_mode("position")
+    g.move_to(10.0, speed_mm_s=10.0, ceiling_N=CEILING_N)
+    r = g.wait_move(20.0)
+    assert not r.arrived
+    assert 28.0 < r.width_mm < 30.5
+    g.wait(1.0)  # let go, then press again from below
+    assert peak["N"] <= CEILING_N + PEAK_TOL_N
+    held = rig.mean_force_N(100)
+    assert 0.5 * CEILING_N <= held <= CEILING_N + HOLD_TOL_N  # holds, not harder
+    blocked = [e for e in g.events() if e.code == Err.GRASP_BLOCKED]
+    assert not blocked  # wait_move took the one MOVE_DONE event, none left over
+
+
+def test_move_to_is_refused_in_force_mode_and_grasp_in_position_mode(rig):
+    g = _gripper(rig)
+    with pytest.raises(CommandRefused) as exc:
+        g.move_to(40.0)
+    assert exc.value.err == Err.GRASP_MODE
+    g.set_mode("position")
+    with pytest.raises(CommandRefused) as exc:
+        g.grasp(2.0)
+    assert exc.value.err == Err.GRASP_MODE
+    assert "POSITION" not in str(exc.value) or "\n" not in str(exc.value)
+
+
+def test_back_to_force_mode_ends_the_move(rig):
+    g = _gripper(rig)
+    g.set_mode("position")
+    g.move_to(10.0, speed_mm_s=10.0)
+    g.wait(0.5)
+    w = g.state().width_mm
+    g.set_mode("force")
+    g.wait(1.0)
+    assert abs(g.state().width_mm - w) < 8.0  # coasted to a stop, nowhere near 10 mm
+    assert g.state().goal_pwm == (0, 0)
+    g.grasp(2.0)  # force commands work again
+
+
+def test_unknown_mode_name_is_one_clear_line(rig):
+    g = _gripper(rig)
+    with pytest.raises(ValueError, match="unknown mode 'speed'"):
+        g.set_mode("speed")
+
+
+@pytest.fixture
+def vg(tmp_path):
+    from hil_sim.lockstep import FirmwareNotBuilt
+
+    try:
+        from hil_sim.virtual_gripper import PtyGripper
+
+        v = PtyGripper(link=str(tmp_path / "gripper0"))
+    except FirmwareNotBuilt as exc:
+        pytest.fail(str(exc))
+    v.plug()
+    yield v
+    v.unplug()
+
+
+def test_tfg_move_cli_reports_arrival_and_json(vg, capsys):
+    import json
+
+    from tfg.cli.main import main as tfg
+
+    assert tfg(["move", "80", "--port", vg.link, "--speed", "25", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["outcome"] == "arrived"
+    assert abs(out["width_mm"] - 80.0) <= ARRIVE_TOL_MM
+
+
+def test_tfg_move_cli_bad_width_is_one_line_exit_2(vg, capsys):
+    from tfg.cli.main import main as tfg
+
+    with pytest.raises(SystemExit) as exc:
+        tfg(["move", "250", "--port", vg.link])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()[-1]
+    assert "width must be 0..200 mm" in err

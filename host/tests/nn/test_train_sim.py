@@ -1,0 +1,56 @@
+# SPDX-License-Identifier: Apache-2.0
+"""`tfg train force-net --data sim`: training and quantizing on hil_sim demonstrations."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("torch")
+
+from tfg.nn.synthetic import TASKS  # noqa: E402
+from tfg.nn.train import DATA_KINDS, VALIDATION_SEED_OFFSET, make_data, train  # noqa: E402
+
+
+def test_sim_data_has_the_synthetic_batch_layout():
+    sim, syn = make_data("sim", 12, seed=0), make_data("synthetic", 12, seed=0)
+    for name in ("tactile_now", "tactile_prev", "image", "proprio"):
+        assert getattr(sim, name).shape == getattr(syn, name).shape, name
+    assert np.isfinite(sim.force_N).all() and len(sim) == 12
+
+
+def test_unknown_data_set_is_refused_in_one_line():
+    with pytest.raises(ValueError, match="unknown data set 'teleop'"):
+        make_data("teleop", 4, seed=0)
+
+
+def test_training_on_sim_reports_error_per_task():
+    result = train(samples=24, epochs=2, seed=1, batch_size=16, val_samples=48,
+                   data_kind="sim")
+    assert np.isfinite(result.val_rmse_N)
+    held_out = make_data("sim", 48, seed=1 + VALIDATION_SEED_OFFSET)
+    assert set(result.val_per_task_rmse_N) == {TASKS[k] for k in set(held_out.task.tolist())}
+    assert len(result.val_per_task_rmse_N) >= 2
+
+
+def test_cli_trains_and_quantizes_on_sim_and_records_the_data(tmp_path: Path):
+    out = tmp_path / "m"
+    cmd = [sys.executable, "-m", "tfg.cli.main"]
+    r = subprocess.run(cmd + ["train", "force-net", "--data", "sim", "--samples", "40",
+                              "--epochs", "1", "--val-samples", "12", "--out", str(out)],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    training = json.loads((out / "config.json").read_text())["training"]
+    assert training["data"] == DATA_KINDS["sim"] and "--data sim" in training["command"]
+    r = subprocess.run(cmd + ["quantize", "--model", str(out), "--calib-samples", "24",
+                              "--eval-samples", "12", "--json"],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    q = json.loads((out / "quantized.json").read_text())["meta"]
+    assert q["calibration"]["data"] == DATA_KINDS["sim"]
+    assert q["evaluation_data"] == DATA_KINDS["sim"]
