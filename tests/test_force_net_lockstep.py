@@ -4,8 +4,8 @@
 1. ``force_net_app_infer`` of the firmware gives the same force, to the millinewton, as
    the Python integer reference (``tfg.nn.quantize.int8_forward``) of the same model;
 2. end to end: wrist tokens sent over the host link reach the firmware, the network
-   runs at 100 Hz on the plant's tactile frames, and only with adaptation enabled does
-   its force become the held target, which moves when the object slips.
+   runs at 100 Hz on the plant's tactile frames, and only in ADAPTIVE mode (set_mode over
+   the link) does its force become the held target, which moves when the object slips.
 """
 
 from __future__ import annotations
@@ -50,7 +50,8 @@ def test_tokens_over_the_link_let_the_network_adapt_the_held_force(firmware_lib)
     from hil_sim.force_net_fw import FLAGS, ForceNetApp
     from hil_sim.plant import sample_object
     from hil_sim.scenarios.grip_rig import PlantRig, load_calib
-    from tfg.gripper import Gripper
+    from tfg.gripper import CommandRefused, Gripper
+    from tfg.link.messages import Err
     from tfg.link.transport import LockstepTransport
     from tfg.nn.tokens import WristEncoder
 
@@ -73,20 +74,37 @@ def test_tokens_over_the_link_let_the_network_adapt_the_held_force(firmware_lib)
             sent[0] += 1
             gripper.wait(0.033)
 
+    def grasp_until_holding() -> None:
+        gripper.grasp(obj.window_mid_N, ceiling_N=10.0, speed=20.0,
+                      width_hint=obj.width_m * 1e3)
+        for _ in range(40):
+            camera(0.1)
+            if rig.fw.grip_status().state_name == "HOLDING":
+                break
+        assert rig.fw.grip_status().state_name == "HOLDING"
+
     base_mN = round(obj.window_mid_N * 1000)
-    gripper.grasp(obj.window_mid_N, ceiling_N=10.0, speed=20.0, width_hint=obj.width_m * 1e3)
-    for _ in range(40):
-        camera(0.1)
-        if rig.fw.grip_status().state_name == "HOLDING":
-            break
-    assert rig.fw.grip_status().state_name == "HOLDING"
-    camera(0.2)  # adaptation still off: the network runs, the host's force is held
+    grasp_until_holding()  # FORCE mode: the network runs, the host's force is held
+    camera(0.2)
     st = app.stats()
     assert st.tokens_accepted == sent[0] and st.token_frame_id == sent[0] - 1
     assert st.inferences > 50 and st.applied == 0
     assert rig.fw.grip_status().target_mN == base_mN
+    with pytest.raises(CommandRefused) as refused:  # modes change only while IDLE
+        gripper.set_mode("adaptive")
+    assert refused.value.err == Err.GRASP_STATE
+    assert gripper.state().mode == "FORCE"
 
-    app.enable(True)
+    gripper.release(width_mm=(obj.width_m + 8e-3) * 1e3, speed=20.0)  # back to the start
+    for _ in range(60):
+        gripper.wait(0.05)
+        if rig.fw.grip_status().state_name == "IDLE":
+            break
+    assert rig.fw.grip_status().state_name == "IDLE"
+    gripper.set_mode("adaptive")  # over the link: force_net_app_enable(true)
+    gripper.wait(0.02)
+    assert gripper.state().mode == "ADAPTIVE"
+    grasp_until_holding()
     camera(0.2)
     st = app.stats()
     assert st.applied > 0 and st.flags & FLAGS["ADAPTING"]

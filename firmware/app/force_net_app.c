@@ -75,8 +75,9 @@ tfg_err_t force_net_app_init(const force_net_app_cfg_t *cfg, const force_net_app
 {
     memset(&g_fna, 0, sizeof(g_fna));
     g_fna.now_us = now_us;
-    if (!cfg_ok(cfg) || !io || !io->grip_status || !io->set_force || !io->tactile ||
+    if (!cfg_ok(cfg) || !io || !io->grip_status || !io->adapt_force || !io->tactile ||
         !io->pad_usable) {
+        g_fna.st.last_err = (uint16_t)TFG_ERR_NN_ARG; // what a later enable reports
         return TFG_ERR_NN_ARG;
     }
     g_fna.cfg = *cfg;
@@ -112,9 +113,19 @@ void force_net_app_get_cfg(force_net_app_cfg_t *out)
     *out = g_fna.cfg;
 }
 
-void force_net_app_enable(bool on)
+tfg_err_t force_net_app_enable(bool on)
 {
+    if (on && !g_fna.running) {
+        g_fna.enabled = false;
+        return g_fna.st.last_err != 0u ? (tfg_err_t)g_fna.st.last_err : TFG_ERR_NN_MODEL_HASH;
+    }
     g_fna.enabled = on;
+    return TFG_OK;
+}
+
+bool force_net_app_enabled(void)
+{
+    return g_fna.enabled;
 }
 
 tfg_err_t force_net_app_put_visual_tokens(const int8_t *tokens, uint32_t n, float scale,
@@ -298,7 +309,8 @@ static void run_once(uint32_t now_us)
     g_fna.st.last_out_mN = out_mN;
     const int32_t f = clamp_force(out_mN, gs.ceiling_mN);
     const bool force_state = gs.state == GRASP_HOLDING || gs.state == GRASP_SLIP;
-    // Frozen or host lost: set_force would unfreeze the grip, so never adapt then.
+    // Frozen or host lost: the grip refuses the network's force then (checked here first to
+    // count only forces it can take).
     const bool frozen = (gs.flags & (GRIP_FLAG_FROZEN | GRIP_FLAG_HOST_LOST)) != 0u;
     if (!g_fna.enabled || !force_state || frozen) {
         return;
@@ -307,7 +319,7 @@ static void run_once(uint32_t now_us)
     if (f == gs.target_mN) {
         return;
     }
-    tfg_err_t rc = g_fna.io.set_force(now_us, f);
+    tfg_err_t rc = g_fna.io.adapt_force(f);
     if (rc == TFG_OK || (rc >= TFG_ERR_LIMIT_FORCE && rc <= TFG_ERR_LIMIT_PWM)) {
         g_fna.st.applied++;
         g_fna.st.last_applied_mN = f;

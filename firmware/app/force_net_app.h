@@ -4,8 +4,8 @@
 // tactile frame of both pads and its change over FORCE_NET_HISTORY_MS, the host's
 // latest visual tokens and the grip's proprioception, and, while adaptation is
 // enabled and the grasp is HOLDING or SLIP, hands the network's force to
-// grip_app_set_force (clamped to the grasp ceiling and the 45 N hard ceiling,
-// which grip_app enforces again).
+// grip_app_adapt_force (clamped to the grasp ceiling and the 45 N hard ceiling,
+// which grip_app enforces again). The link turns adaptation on with set_mode ADAPTIVE.
 //
 // Proprioception is (width_um, base force mN, closing speed um/s), the base force
 // being the target the host (base policy) set last, not the one this app applied:
@@ -13,7 +13,7 @@
 //
 // It never adapts when the visual tokens are older than token_stale_us, when the
 // tactile frames stopped or a pad is unusable, or when the grip is frozen or has
-// lost the host (set_force would unfreeze it). One static instance (no heap).
+// lost the host (grip_app_adapt_force refuses then too). One static instance (no heap).
 #ifndef FORCE_NET_APP_H
 #define FORCE_NET_APP_H
 
@@ -50,10 +50,10 @@ typedef struct {
 /// What the app reads and drives, installed at init (fw_main passes the grip and tactile
 /// apps; tests pass fakes). Keeps this module free of link-time dependencies on them.
 typedef struct {
-    void (*grip_status)(grip_status_t *out);                   ///< grip_app_status
-    tfg_err_t (*set_force)(uint32_t now_us, int32_t force_mN); ///< grip_app_set_force
-    const tact_proc_t *(*tactile)(void);                       ///< tactile_app_proc
-    bool (*pad_usable)(uint8_t pad);                           ///< tactile_app_pad_usable
+    void (*grip_status)(grip_status_t *out);    ///< grip_app_status
+    tfg_err_t (*adapt_force)(int32_t force_mN); ///< grip_app_adapt_force
+    const tact_proc_t *(*tactile)(void);        ///< tactile_app_proc
+    bool (*pad_usable)(uint8_t pad);            ///< tactile_app_pad_usable
 } force_net_app_io_t;
 
 /// Counters and the last result, for telemetry and tests.
@@ -63,7 +63,7 @@ typedef struct {
     uint32_t not_ready;       ///< periods without all inputs: no inference (count)
     uint32_t input_saturated; ///< input values clamped to int8 (count, all inputs)
     uint32_t layer_saturated; ///< layer outputs above int8 (count; below is ReLU, not counted)
-    uint32_t applied;         ///< forces handed to grip_app_set_force (count)
+    uint32_t applied;         ///< forces taken by grip_app_adapt_force (count)
     uint32_t clamped;         ///< outputs clamped to the floor or a ceiling (count)
     uint32_t tokens_accepted; ///< visual token sets taken (count)
     uint32_t tokens_refused;  ///< visual token sets refused (count)
@@ -101,7 +101,12 @@ void force_net_app_step(uint32_t now_us);
 uint32_t force_net_app_next_wakeup_us(void);
 
 /// Enable (true) or disable adaptation; disabled, the network may run but never sets force.
-void force_net_app_enable(bool on);
+/// Enabling is refused (stays disabled) with the boot check's error when the model failed
+/// it or init never ran, TFG_ERR_LINK_UNSUPPORTED in a build without the network.
+tfg_err_t force_net_app_enable(bool on);
+
+/// Whether adaptation is enabled (set_mode ADAPTIVE).
+bool force_net_app_enabled(void);
 
 /// Take a set of visual tokens: n = FORCE_NET_VISUAL_TOKENS * FORCE_NET_TOKEN_DIM int8
 /// values, token-major ([token][dim], the link's layout), quantized with scale (must be

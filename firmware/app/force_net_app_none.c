@@ -47,9 +47,14 @@ uint32_t force_net_app_next_wakeup_us(void)
     return g_none_now_us + 1000000u;
 }
 
-void force_net_app_enable(bool on)
+tfg_err_t force_net_app_enable(bool on)
 {
-    (void)on;
+    return on ? TFG_ERR_LINK_UNSUPPORTED : TFG_OK; // no network: adaptation cannot start
+}
+
+bool force_net_app_enabled(void)
+{
+    return false;
 }
 
 tfg_err_t force_net_app_put_visual_tokens(const int8_t *tokens, uint32_t n, float scale,

@@ -10,7 +10,7 @@
 #include "tactile_link.h"
 
 // What the force network reads (grip status, tactile frames) and drives (the grip's target).
-static const force_net_app_io_t k_force_net_io = {grip_app_status, grip_app_set_force,
+static const force_net_app_io_t k_force_net_io = {grip_app_status, grip_app_adapt_force,
                                                   tactile_app_proc, tactile_app_pad_usable};
 
 void fw_init(const bus_app_cfg_t *bus_cfg, uint32_t now_us)

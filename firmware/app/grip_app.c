@@ -273,6 +273,32 @@ tfg_err_t grip_app_set_force(uint32_t now_us, int32_t force_mN)
     return grasp_cmd_set_force(&grip_g.sm, now_us, force_mN);
 }
 
+tfg_err_t grip_app_adapt_force(int32_t force_mN)
+{
+    grasp_sm_t *sm = &grip_g.sm;
+    // Not a host command: the host watchdog keeps counting, and a grip frozen for a silent
+    // host or a fault stays frozen until the host itself speaks. No events either: the
+    // network calls this at its inference rate, the caller counts its own refusals.
+    if (sm->frozen || sm->host_lost || sm->state == GRASP_FAULT ||
+        !grasp_is_force_state(sm->state)) {
+        return TFG_ERR_GRASP_STATE;
+    }
+    int32_t hi = FORCE_HARD_CEILING_mN;
+    if (sm->ceiling_mN > 0 && sm->ceiling_mN < hi) {
+        hi = sm->ceiling_mN;
+    }
+    tfg_err_t rc = TFG_OK;
+    if (force_mN > hi) {
+        force_mN = hi;
+        rc = TFG_ERR_LIMIT_FORCE;
+    } else if (force_mN < FORCE_MIN_mN) {
+        force_mN = FORCE_MIN_mN;
+        rc = TFG_ERR_LIMIT_FORCE_FLOOR;
+    }
+    sm->target_mN = force_mN;
+    return rc;
+}
+
 tfg_err_t grip_app_release(uint32_t now_us, int32_t width_um, int32_t speed_um_s)
 {
     if (grip_g.mode != GRIP_MODE_FORCE) {

@@ -98,6 +98,11 @@ tfg_err_t grip_app_grasp(uint32_t now_us, int32_t force_mN, int32_t ceiling_mN, 
                          int32_t width_hint_um);
 /// New target force (mN).
 tfg_err_t grip_app_set_force(uint32_t now_us, int32_t force_mN);
+/// Target force (mN) from the on-board force network (RETAF adaptation): like set_force
+/// but not a host command, so the host watchdog keeps running. TFG_ERR_GRASP_STATE
+/// (nothing changes) unless in a force state (grasp_is_force_state) and not frozen (host lost,
+/// fault); clamped to [FORCE_MIN_mN, grasp ceiling <= 45 N] (TFG_ERR_LIMIT_FORCE[_FLOOR]).
+tfg_err_t grip_app_adapt_force(int32_t force_mN);
 /// Release and open to width_um (0 = fully) at speed_um_s (0 = default).
 tfg_err_t grip_app_release(uint32_t now_us, int32_t width_um, int32_t speed_um_s);
 /// Stop all drive.

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "bus_app.h"
+#include "force_net_app.h"
 #include "grip_app.h"
 #include "hal_link.h"
 #include "hal_sys.h"
@@ -105,7 +106,8 @@ static void op_sample(link_state_t *out)
     grip_status_t st;
     grip_app_status(&st);
     out->grasp_state = link_state_of(st.state);
-    out->mode = grip_app_mode();
+    // ADAPTIVE is the grip's force mode with the network's adaptation on.
+    out->mode = force_net_app_enabled() ? (uint8_t)LINK_MODE_ADAPTIVE : grip_app_mode();
     out->fault_flags = fault_flags(&st);
     out->target_force_mN = st.target_mN;
     out->est_force_mN = st.force_est_mN;
@@ -213,6 +215,28 @@ static tfg_err_t op_calib_put(uint32_t now_us, const uint8_t *rec, uint16_t n, u
     return grip_app_calib_put(rec, n);
 }
 
+// ADAPTIVE = force mode + the force network's adaptation (force_net_app); any other mode
+// is the grip's and turns adaptation off. The server has checked the grip is IDLE.
+static tfg_err_t op_set_mode(uint32_t now_us, uint8_t mode)
+{
+    if (mode != LINK_MODE_ADAPTIVE) {
+        tfg_err_t rc = grip_app_set_mode(now_us, mode);
+        if (rc == TFG_OK) {
+            (void)force_net_app_enable(false); // disabling is never refused
+        }
+        return rc;
+    }
+    // Refused, nothing changes: no network in this build, or it failed its boot check.
+    tfg_err_t rc = force_net_app_enable(true);
+    if (rc == TFG_OK) {
+        rc = grip_app_set_mode(now_us, GRIP_MODE_FORCE);
+        if (rc != TFG_OK) {
+            (void)force_net_app_enable(false);
+        }
+    }
+    return rc;
+}
+
 static tfg_err_t op_reboot(uint32_t now_us, bool bootloader)
 {
     if (bootloader && !hal_sys_has_bootloader()) {
@@ -238,7 +262,7 @@ static const link_srv_ops_t grip_ops = {
     .pop_event = op_pop_event,
     .identify = op_identify,
     .move_to = grip_app_move_to,
-    .set_mode = grip_app_set_mode,
+    .set_mode = op_set_mode,
     .calib_get = op_calib_get,
     .calib_put = op_calib_put,
     .reboot = op_reboot,

@@ -12,10 +12,9 @@ pos_ctrl_cfg_t pos_ctrl_default_cfg(void)
         .width_max_um = 93500,
         .speed_default_um_s = 20000,
         .speed_max_um_s = 25000, // ~ what the 45 N PWM clamp lets the motors reach
-        // Measured in the simulator (host/LINK_RESULTS.md): 5 mm/s onto a 3 N/mm part with a
-        // 2 N ceiling peaks at 2.16 N, 10 mm/s at 3.2 N. 2.5 mm/s per N keeps a 2 N move at
-        // 5 mm/s and lifts no limit from 10 N up.
-        .speed_per_N_um_s = 2500,
+        // Closing speed: 3/4 of the terminal speed of the ceiling's PWM (the rest is the PD's
+        // authority to follow); the fingers cannot run faster than terminal anyway.
+        .terminal_frac_q8 = 192,
         .accel_um_s2 = 150000, // 0 -> 20 mm/s in 0.13 s over 1.3 mm
         // 300 counts per mm of a finger's error: ~18 /s position bandwidth through the
         // motor's 61 um/s per count, well under the servo's mechanical pole.
@@ -83,9 +82,10 @@ tfg_err_t pos_ctrl_move(pos_ctrl_t *p, int32_t width_um, int32_t speed_um_s, int
         f = top;
         rc = rc == TFG_OK ? TFG_ERR_LIMIT_FORCE : rc;
     }
-    int64_t v_ceiling = (int64_t)f * k->speed_per_N_um_s / 1000;
+    p->ceiling_mN = f;
+    int32_t v_ceiling = pos_ctrl_ceiling_speed_um_s(p);
     if (v > v_ceiling) {
-        v = v_ceiling > 1 ? (int32_t)v_ceiling : 1;
+        v = v_ceiling > 1 ? v_ceiling : 1;
         rc = rc == TFG_OK ? TFG_ERR_LIMIT_SPEED : rc;
     }
     if (p->state == POS_IDLE) {
@@ -173,6 +173,16 @@ int32_t pos_ctrl_cap_q8(const pos_ctrl_t *p)
     return force_calib_pwm_q8(p->cal, p->ceiling_mN);
 }
 
+int32_t pos_ctrl_ceiling_speed_um_s(const pos_ctrl_t *p)
+{
+    // Both fingers at the terminal speed of the PWM left over the running friction.
+    int64_t left_q8 = (int64_t)pos_ctrl_cap_q8(p) - ((int64_t)p->cal->pwm_running << FORCE_PWM_Q);
+    left_q8 = left_q8 > 0 ? left_q8 : 0;
+    int64_t v =
+        2 * left_q8 * p->cfg.speed_per_count_um_s * p->cfg.terminal_frac_q8 >> (FORCE_PWM_Q + 8);
+    return v < INT32_MAX ? (int32_t)v : INT32_MAX;
+}
+
 // Feed-forward PWM (Q8) for a finger to run at v_um_s (closing positive): the free-running
 // speed per count plus the running friction.
 static int64_t pos_ff_q8(const pos_ctrl_t *p, int32_t v_um_s)
@@ -195,22 +205,17 @@ static void pos_drive(const pos_ctrl_t *p, const pos_ctrl_in_t *in, int32_t pwm_
     int64_t e[FORCE_N_FINGERS] = {(e_w - imb) / 2, (e_w + imb) / 2};
     int32_t v_ref = -p->ref_v_um_s / 2; // per finger, closing positive
     int64_t cap_base = pos_ctrl_cap_q8(p);
-    bool holding = p->state == POS_BLOCKED; // pressing at rest: no allowance for speed
-    if (holding && p->press_us < k->press_ramp_us) {
+    if (p->state == POS_BLOCKED && p->press_us < k->press_ramp_us) {
         cap_base = cap_base * p->press_us / k->press_ramp_us;
     }
-    int32_t spc = k->speed_per_count_um_s > 0 ? k->speed_per_count_um_s : 1;
     for (unsigned i = 0u; i < FORCE_N_FINGERS; i++) {
         int32_t s = in->speed_um_s[i];
         int64_t u = pos_ff_q8(p, v_ref) + e[i] * k->kp_q8_per_mm / 1000 +
                     ((int64_t)v_ref - s) * k->kd_q8_per_mm_s / 1000;
-        // Current limit without a current sensor: the back-EMF of the speed the finger
-        // really has (in the direction it is driven) takes up that much PWM; what is left
-        // drives current, hence force, and may not exceed the ceiling's PWM.
-        bool with = !holding && ((u > 0 && s > 0) || (u < 0 && s < 0));
-        int64_t bemf = with ? ((int64_t)pos_abs(s) << FORCE_PWM_Q) / spc : 0;
+        // A fixed voltage, never a back-EMF allowance: the motor's own torque-speed slope
+        // is then the contact's damper (see the header); opening keeps the same bound.
         int64_t scale = in->scale_q16[i] > 0 ? in->scale_q16[i] : 65536;
-        int64_t cap = cap_base * scale / 65536 + bemf;
+        int64_t cap = cap_base * scale / 65536;
         u = u > cap ? cap : (u < -cap ? -cap : u);
         pwm_q8[i] = (int32_t)u;
     }

@@ -14,7 +14,7 @@
 #include "tfg_err.h"
 
 #define LINK_PROTO_VERSION 1u ///< protocol version in every frame header
-#define LINK_SCHEMA_HASH UINT32_C(0xA8380B63) ///< SHA-256 of the schema's wire content, first 4 bytes LE
+#define LINK_SCHEMA_HASH UINT32_C(0xA07B47D1) ///< SHA-256 of the schema's wire content, first 4 bytes LE
 #define LINK_MAX_PAYLOAD 320u ///< longest payload of any frame (bytes)
 #define LINK_CHUNK_BYTES 256u ///< data bytes per transfer chunk (bytes)
 #define LINK_N_MSGS 26u ///< messages in the schema (count)
@@ -101,8 +101,9 @@ typedef enum {
     LINK_MODE_POSITION = 1, ///< width control (move_to), force limited by the ceiling
     LINK_MODE_TELEOP_LEADER = 2, ///< this unit is the finger-ring leader: reports width, applies feedback force
     LINK_MODE_TELEOP_FOLLOWER = 3, ///< this unit follows a leader's width over the link
+    LINK_MODE_ADAPTIVE = 4, ///< force control as FORCE, and while holding the on-board force network (RETAF) sets the target from tactile + visual_tokens; refused (NN_* / LINK_UNSUPPORTED) without a working network
 } link_mode_t;
-#define LINK_MODE_COUNT 4u ///< values defined (count)
+#define LINK_MODE_COUNT 5u ///< values defined (count)
 /// True if v is a defined link_mode_t value.
 bool link_mode_valid(uint32_t v);
 
@@ -131,13 +132,13 @@ typedef enum {
 /// True if v is a defined link_event_kind_t value.
 bool link_event_kind_valid(uint32_t v);
 
-/// Latched fault flags; any set flag puts the gripper in its safe state.
+/// Fault flags; each bit's doc says what the firmware does about it (the safe state: hold at the present force, clamped, or open).
 #define LINK_FAULT_SERVO_LOST (UINT32_C(1) << 0) ///< a servo stopped answering on the bus
 #define LINK_FAULT_SERVO_HW_ERROR (UINT32_C(1) << 1) ///< a servo reported a hardware error (alert bit)
 #define LINK_FAULT_OVERHEAT (UINT32_C(1) << 2) ///< a servo temperature is above its limit
 #define LINK_FAULT_OVERFORCE (UINT32_C(1) << 3) ///< estimated force above the ceiling
 #define LINK_FAULT_BUS (UINT32_C(1) << 4) ///< the servo bus failed repeatedly
-#define LINK_FAULT_TACTILE (UINT32_C(1) << 5) ///< a tactile pad is disconnected or broken
+#define LINK_FAULT_TACTILE (UINT32_C(1) << 5) ///< a tactile pad is disconnected or broken (set while it lasts): the grasp goes on with force control and ignores that pad
 #define LINK_FAULT_CALIB (UINT32_C(1) << 6) ///< calibration missing or invalid
 #define LINK_FAULT_LINK_TIMEOUT (UINT32_C(1) << 7) ///< the host went silent while a grasp was active
 #define LINK_FAULT_WATCHDOG (UINT32_C(1) << 8) ///< the control loop missed its deadline
@@ -217,6 +218,7 @@ tfg_err_t link_stop_encode(const link_stop_t *m, uint8_t *buf, size_t cap, size_
 tfg_err_t link_stop_decode(link_stop_t *m, const uint8_t *buf, size_t n);
 
 /// set_mode (0x06, command, to device): Switch control mode (only while IDLE; otherwise refused).
+/// ADAPTIVE turns the force network's adaptation on, any other mode turns it off.
 #define LINK_SET_MODE_LEN 1u ///< payload length (bytes)
 typedef struct {
     uint8_t mode; ///< new mode (link_mode_t)

@@ -31,9 +31,8 @@ static void fake_status(grip_status_t *out)
     *out = g_gs;
 }
 
-static tfg_err_t fake_set_force(uint32_t now_us, int32_t force_mN)
+static tfg_err_t fake_adapt_force(int32_t force_mN)
 {
-    (void)now_us;
     g_set_calls++;
     g_set_mN = force_mN;
     g_gs.target_mN = force_mN; // as the grip does
@@ -51,7 +50,7 @@ static bool fake_usable(uint8_t pad)
     return g_usable;
 }
 
-static const force_net_app_io_t k_io = {fake_status, fake_set_force, fake_tactile, fake_usable};
+static const force_net_app_io_t k_io = {fake_status, fake_adapt_force, fake_tactile, fake_usable};
 
 // Taxel of frame t_us: a blob on each pad that grows with time (so the change is not zero).
 static int16_t taxel_value(uint32_t pad, uint32_t i, uint32_t t_us)
@@ -411,8 +410,15 @@ static void test_bad_configuration_is_refused(void **state)
     assert_int_equal(force_net_app_init(&cfg, &k_io, 0u), TFG_ERR_NN_ARG);
     cfg = force_net_app_default_cfg();
     assert_int_equal(force_net_app_init(&cfg, NULL, 0u), TFG_ERR_NN_ARG);
+    // Not running: adaptation (set_mode ADAPTIVE) is refused with the init's error.
+    assert_int_equal(force_net_app_enable(true), TFG_ERR_NN_ARG);
+    assert_false(force_net_app_enabled());
     cfg.period_us = FORCE_NET_APP_PERIOD_MIN_US; // 500 Hz is allowed
     assert_int_equal(force_net_app_init(&cfg, &k_io, 0u), TFG_OK);
+    assert_int_equal(force_net_app_enable(true), TFG_OK);
+    assert_true(force_net_app_enabled());
+    assert_int_equal(force_net_app_enable(false), TFG_OK);
+    assert_false(force_net_app_enabled());
 }
 
 int main(void)

@@ -374,6 +374,66 @@ static void test_configuration_changes_only_while_idle(void **state)
     assert_int_equal(grip_app_set_cfg(&c), TFG_ERR_GRASP_STATE);
 }
 
+static grip_status_t status_now(void)
+{
+    grip_status_t st;
+    grip_app_status(&st);
+    return st;
+}
+
+static void test_network_force_is_refused_unless_squeezing_and_not_frozen(void **state)
+{
+    (void)state;
+    grip_app_init(now, 1000u);
+    cycle(3000);
+    assert_int_equal(grip_app_adapt_force(3000), TFG_ERR_GRASP_STATE); // IDLE: no grasp
+    hold_at_10mm(5000);
+    assert_int_equal(grip_app_adapt_force(6000), TFG_OK);
+    assert_int_equal(status_now().target_mN, 6000);
+    now += 20000u; // feedback stops: a fault, the grip freezes
+    grip_app_step(now);
+    assert_int_equal(status_now().state, GRASP_FAULT);
+    assert_int_equal(grip_app_adapt_force(7000), TFG_ERR_GRASP_STATE);
+    assert_int_equal(status_now().target_mN, 6000);
+}
+
+static void test_network_force_is_clamped_to_the_grasp_ceiling_and_the_floor(void **state)
+{
+    (void)state;
+    hold_at_10mm(5000); // no ceiling of its own: the 45 N hard ceiling
+    assert_int_equal(grip_app_adapt_force(200000), TFG_ERR_LIMIT_FORCE);
+    assert_int_equal(status_now().target_mN, 45000);
+    assert_int_equal(grip_app_adapt_force(100), TFG_ERR_LIMIT_FORCE_FLOOR);
+    assert_int_equal(status_now().target_mN, 450);
+    assert_int_equal(grip_app_grasp(now, 5000, 8000, 0, 0), TFG_OK); // the host's new ceiling
+    assert_int_equal(grip_app_adapt_force(9000), TFG_ERR_LIMIT_FORCE);
+    assert_int_equal(status_now().target_mN, 8000);
+}
+
+static void test_host_watchdog_expires_when_only_the_network_sets_forces(void **state)
+{
+    (void)state;
+    hold_at_10mm(5000);
+    unsigned taken = 0u, refused = 0u;
+    for (unsigned i = 0u; i < 1500u; i++) { // 1.5 s of network forces at 1 kHz, host silent
+        cycle(3000);
+        if (grip_app_adapt_force(5000 + (int32_t)(i % 2u) * 100) == TFG_OK) {
+            taken++;
+        } else {
+            refused++;
+        }
+    }
+    grip_status_t st = status_now();
+    assert_true(st.flags & GRIP_FLAG_HOST_LOST);
+    assert_true(st.flags & GRIP_FLAG_FROZEN);
+    assert_true(taken > 900u && taken < 1100u); // until the 1 s watchdog fired, then none
+    assert_int_equal(taken + refused, 1500u);
+    grip_app_host_alive(now); // the host speaks again; only its own set_force unfreezes
+    assert_int_equal(grip_app_adapt_force(5200), TFG_ERR_GRASP_STATE);
+    assert_int_equal(grip_app_set_force(now, 5200), TFG_OK);
+    assert_int_equal(grip_app_adapt_force(5300), TFG_OK);
+}
+
 #define T(fn) cmocka_unit_test_setup(fn, setup)
 
 int main(void)
@@ -391,6 +451,9 @@ int main(void)
         T(test_stale_feedback_turns_into_a_fault),
         T(test_configuration_changes_only_while_idle),
         T(test_position_mode_refuses_force_commands_and_reports_a_blocked_move),
+        T(test_network_force_is_refused_unless_squeezing_and_not_frozen),
+        T(test_network_force_is_clamped_to_the_grasp_ceiling_and_the_floor),
+        T(test_host_watchdog_expires_when_only_the_network_sets_forces),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -48,7 +48,7 @@ class ForceNetApp:
                                                        ctypes.c_int32))
         try:
             sigs = {
-                "force_net_app_enable": (None, [ctypes.c_bool]),
+                "force_net_app_enable": (ctypes.c_uint32, [ctypes.c_bool]),
                 "force_net_app_stats": (None, [ctypes.POINTER(ForceNetStats)]),
                 "force_net_app_stats_bytes": (ctypes.c_uint32, []),
                 "force_net_app_infer": (ctypes.c_uint32, [i16p, i16p, i8p, i32p, i32p]),
@@ -75,8 +75,13 @@ class ForceNetApp:
         return self._lib.force_net_app_token_count(), self._lib.force_net_app_token_dim()
 
     def enable(self, on: bool = True) -> None:
-        """Let the network's force reach the grip (HOLDING/SLIP only), or stop it."""
-        self._lib.force_net_app_enable(bool(on))
+        """Let the network's force reach the grip (HOLDING/SLIP only), or stop it, directly
+        (over the link: Gripper.set_mode("adaptive")). RuntimeError if the firmware refuses
+        (no network in the build, or the model failed its boot check)."""
+        rc = self._lib.force_net_app_enable(bool(on))
+        if rc != 0:
+            raise RuntimeError(f"the firmware refused to enable the force network (tfg_err "
+                               f"{rc}): built without it, or the model failed its boot check")
 
     def set_rate(self, rate_hz: float) -> None:
         """Run the network at rate_hz (10..500 Hz); ValueError if the firmware refuses."""

@@ -80,6 +80,9 @@ def _explain(err: int, detail: int) -> str:
         return f" (not in this control mode: the gripper is in {_mode_name(detail)} mode)"
     if err == Err.LINK_UNSUPPORTED:
         return " (not offered by this firmware build)"
+    if err in (Err.NN_ARG, Err.NN_ARENA, Err.NN_SCHEMA, Err.NN_MODEL_HASH):
+        return (" (the on-board force network failed its boot check: flash a firmware built "
+                "with an intact models/force_net)")
     if err == Err.CAL_STAGE_LENGTH:
         return f" (chunks missing or out of order: {detail} bytes staged)"
     if err == Err.CAL_STAGE_CRC:
@@ -143,6 +146,7 @@ class GripperState:
     tact_sum: tuple[int, int] = (0, 0)            # processed counts summed over the pad
     tact_contact_taxels: tuple[int, int] = (0, 0)  # taxels in contact (count)
     tact_centroid: tuple[tuple[float, float], ...] = ()  # (row, col) in taxels; NaN: empty
+    mode: str = "FORCE"           # control mode (Mode name; ADAPTIVE: the network adapts)
 
     @classmethod
     def from_msg(cls, m: msgs.State, t_us: int) -> GripperState:
@@ -154,7 +158,8 @@ class GripperState:
                    tact_sum=tuple(m.tact_sum), tact_contact_taxels=tuple(m.tact_contact_taxels),
                    tact_centroid=tuple((_q8(r), _q8(c)) for r, c in
                                        zip(m.tact_centroid_row_q8, m.tact_centroid_col_q8,
-                                           strict=True)))
+                                           strict=True)),
+                   mode=_mode_name(m.mode))
 
 
 def _q8(v: int) -> float:
@@ -489,7 +494,9 @@ class Gripper:
         return out
 
     def set_mode(self, mode: str | msgs.Mode) -> None:
-        """Control mode: "force" (grasp/release/set_force) or "position" (move_to). Only while
+        """Control mode: "force" (grasp/release/set_force), "position" (move_to) or "adaptive"
+        (force mode with the on-board force network adapting the held force from tactile and
+        send_visual_tokens; refused by a firmware without a working network). Only while
         IDLE; leaving position mode ends the move."""
         if isinstance(mode, str):
             try:

@@ -11,25 +11,6 @@ from tfg.link.messages import SCHEMA_HASH, Err
 from tfg.link.transport import LockstepTransport
 
 
-@pytest.fixture
-def rig():
-    from hil_sim.lockstep import FirmwareNotBuilt
-
-    try:
-        from hil_sim.scenarios.grip_rig import GripRig
-
-        return GripRig()
-    except FirmwareNotBuilt as exc:
-        pytest.fail(str(exc))
-
-
-@pytest.fixture
-def gripper(rig):
-    g = Gripper(LockstepTransport(rig))
-    g.connect()
-    return g
-
-
 def test_handshake_reports_the_device_identity(rig):
     g = Gripper(LockstepTransport(rig))
     info = g.connect()
@@ -105,7 +86,7 @@ def test_telemetry_rate_follows_the_configuration(gripper):
     got.clear()
     gripper.wait(0.2)
     unsubscribe()
-    assert 18 <= n_default <= 21   # 100 Hz
+    assert 18 <= n_default <= 21  # 100 Hz
     assert 195 <= len(got) <= 201  # 1 kHz
     assert all(b.t_s > a.t_s for a, b in zip(got, got[1:], strict=False))
 

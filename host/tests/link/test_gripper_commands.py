@@ -9,31 +9,16 @@ from pathlib import Path
 
 import pytest
 
-from tfg.gripper import CommandRefused, Gripper
+from tfg.gripper import CommandRefused
 from tfg.link.calib_record import RECORD_BYTES, decode_record, encode_record
 from tfg.link.messages import Err
-from tfg.link.transport import LockstepTransport
 
 ROOT = Path(__file__).resolve().parents[3]
 
 
 @pytest.fixture
-def rig():
-    from hil_sim.lockstep import FirmwareNotBuilt
-
-    try:
-        from hil_sim.scenarios.grip_rig import GripRig
-
-        return GripRig()
-    except FirmwareNotBuilt as exc:
-        pytest.fail(str(exc))
-
-
-@pytest.fixture
-def g(rig):
-    gr = Gripper(LockstepTransport(rig))
-    gr.connect()
-    return gr
+def g(gripper):
+    return gripper
 
 
 def _model_hash_from_header() -> int:

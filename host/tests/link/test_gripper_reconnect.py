@@ -10,21 +10,6 @@ from tfg.gripper import Gripper, PortVanished
 from tfg.link.transport import SerialTransport
 
 
-@pytest.fixture
-def vg(tmp_path):
-    from hil_sim.lockstep import FirmwareNotBuilt
-
-    try:
-        from hil_sim.virtual_gripper import PtyGripper
-
-        v = PtyGripper(link=str(tmp_path / "gripper0"))
-    except FirmwareNotBuilt as exc:
-        pytest.fail(str(exc))
-    v.plug()
-    yield v
-    v.unplug()
-
-
 def test_vanished_port_is_one_clear_line_without_reconnect(vg):
     g = Gripper(SerialTransport(vg.link), reply_timeout_s=0.25)
     g.connect()

@@ -9,28 +9,10 @@ import threading
 import time
 
 import pytest
+from conftest import make_pty_gripper
 
 from tfg.gripper import DeviceRestarted, Gripper
 from tfg.link.transport import SerialTransport
-
-
-def _ptygripper(link: str):
-    from hil_sim.lockstep import FirmwareNotBuilt
-
-    try:
-        from hil_sim.virtual_gripper import PtyGripper
-
-        return PtyGripper(link=link)
-    except FirmwareNotBuilt as exc:
-        pytest.fail(str(exc))
-
-
-@pytest.fixture
-def vg(tmp_path):
-    v = _ptygripper(str(tmp_path / "gripper0"))
-    v.plug()
-    yield v
-    v.unplug()
 
 
 def _lose_the_answer(g: Gripper, unplug, plug_back) -> None:
@@ -77,7 +59,7 @@ def test_a_command_in_flight_is_not_resent_to_a_restarted_gripper(vg, tmp_path):
 
     def restart() -> None:
         # A power cycle: a new firmware session (uptime from 0) behind the same port name.
-        new = _ptygripper(vg.link)
+        new = make_pty_gripper(vg.link)
         vg.rig, vg.port = new.rig, new.port
         vg.plug()
 

@@ -18,21 +18,6 @@ from tfg.link.usb_ids import USB_PID, USB_VID
 ROOT = Path(__file__).resolve().parents[3]
 
 
-@pytest.fixture
-def vg(tmp_path):
-    from hil_sim.lockstep import FirmwareNotBuilt
-
-    try:
-        from hil_sim.virtual_gripper import PtyGripper
-
-        v = PtyGripper(link=str(tmp_path / "gripper0"))
-    except FirmwareNotBuilt as exc:
-        pytest.fail(str(exc))
-    v.plug()
-    yield v
-    v.unplug()
-
-
 def _last_line(err: str) -> str:
     return err.strip().splitlines()[-1]
 

@@ -111,7 +111,7 @@ def test_hash_changes_with_any_weight() -> None:
 def test_train_quantize_export_from_the_command_line(tmp_path: Path, capsys) -> None:
     out = tmp_path / "net"
     assert main(["train", "force-net", "--out", str(out), "--samples", "48", "--epochs", "1",
-                 "--seed", "3", "--batch-size", "16"]) == 0
+                 "--seed", "3", "--batch-size", "16", "--data", "synthetic"]) == 0
     assert main(["quantize", "--model", str(out), "--calib-samples", "32",
                  "--eval-samples", "8"]) == 0
     assert "int8 vs float" in capsys.readouterr().out
@@ -119,6 +119,42 @@ def test_train_quantize_export_from_the_command_line(tmp_path: Path, capsys) -> 
     assert main(["export", "--model", str(out), "--check"]) == 0
     card = (out / export.CARD).read_text()
     assert "Synthetic stand-in" in card and "tfg train force-net" in card
+    assert "expert_force_N" not in card  # not the sim data set's labelling rule
+    assert "Not measured for this model (none recorded)" in card  # no bench run of it
+
+
+def _bench_record(model_dir: Path, model_hash: str) -> dict:
+    simd = {"runs": 3, "instr": 89000, "instr_min": 88000, "est_cycles": 118000,
+            "est_ms": 0.7024, "floor_ms": 0.53}
+    return {"format": "tfg-mcu-bench/1", "model_hash": model_hash, "date": "2026-12-13",
+            "command": "tfg bench nn --model", "machine": "QEMU netduinoplus2",
+            "cycle_model": "estimated", "macs": 18688, "arena_static_bytes": 1604,
+            "model_flash_bytes": 5000, "kernel_code_bytes": 7000, "bit_exact": True,
+            "c": dict(simd, instr=150000, est_ms=1.2), "simd": simd}
+
+
+def test_card_quotes_mcu_figures_only_of_its_own_model_hash(model_copy: Path) -> None:
+    import json
+
+    digest = export.model_hash(export.build_cmodel(quantize.QModel.load(model_copy)))
+    path = model_copy / export.MCU_BENCH_FILE
+    path.write_text(json.dumps(_bench_record(model_copy, digest.hex())))
+    card = export.render(model_copy)[export.CARD]
+    assert "89,000 instructions" in card and "~0.702 ms" in card and "2026-12-13" in card
+    path.write_text(json.dumps(_bench_record(model_copy, "00" * 16)))
+    card = export.render(model_copy)[export.CARD]
+    assert "89,000" not in card and "Not measured for this model" in card
+
+
+def test_shipped_card_describes_the_data_it_was_trained_on() -> None:
+    import json
+
+    training = json.loads((MODEL_DIR / "config.json").read_text())["training"]
+    card = (MODEL_DIR / export.CARD).read_text()
+    assert f"`{training['command']}`" in card
+    if training["data_kind"] == "sim":
+        assert "hil_sim demonstrations" in card and "expert_force_N" in card
+        assert "Synthetic stand-in" not in card
 
 
 def test_quantize_without_a_checkpoint_is_a_one_line_error(tmp_path: Path) -> None:

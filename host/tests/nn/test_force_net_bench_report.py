@@ -91,3 +91,45 @@ def test_whole_run_reports_worst_input_and_verdicts(monkeypatch, tmp_path: Path)
 def test_missing_model_image_says_how_to_build_it(tmp_path: Path) -> None:
     with pytest.raises(RuntimeError, match="make build"):
         bench_force_net.run_model_bench(tmp_path / "missing.elf")
+
+
+def _fake_run(monkeypatch, tmp_path: Path) -> dict:
+    elf = tmp_path / "tfg_force_net_bench.elf"
+    elf.write_bytes(b"")
+    elf.with_suffix(".map").write_text(MAP)
+
+    class Done:
+        stdout, stderr, returncode = SAMPLE, "", 0
+
+    monkeypatch.setattr(bench_nn.shutil, "which", lambda name: "/usr/bin/" + name)
+    monkeypatch.setattr(bench_nn.subprocess, "run", lambda *a, **k: Done())
+    return bench_force_net.run_model_bench(elf)
+
+
+def test_a_passing_run_of_the_exported_model_is_recorded_for_the_card(monkeypatch,
+                                                                      tmp_path: Path) -> None:
+    import json
+
+    r = _fake_run(monkeypatch, tmp_path)
+    model = tmp_path / "force_net"
+    model.mkdir()
+    (model / "force_net_model.h").write_text(
+        '#define FORCE_NET_MODEL_HASH_HEX "d5c5b8eb83bfa14886fc8b8fe73d6fd0"\n')
+    note = bench_force_net.write_record(r, model, "tfg bench nn --model")
+    assert note.startswith("recorded in")
+    rec = json.loads((model / "mcu_bench.json").read_text())
+    assert rec["model_hash"] == "d5c5b8eb83bfa14886fc8b8fe73d6fd0"
+    assert (rec["simd"]["instr"], rec["c"]["instr"], rec["macs"]) == (3800, 9800, 1100)
+    assert rec["command"] == "tfg bench nn --model" and rec["date"]
+
+
+def test_a_run_of_another_model_or_a_failing_run_is_not_recorded(monkeypatch,
+                                                                 tmp_path: Path) -> None:
+    r = _fake_run(monkeypatch, tmp_path)
+    model = tmp_path / "force_net"
+    model.mkdir()
+    (model / "force_net_model.h").write_text('#define FORCE_NET_MODEL_HASH_HEX "00ff"\n')
+    assert "rebuild the bench image" in bench_force_net.write_record(r, model, "tfg bench")
+    r = r | {"pass": False}
+    assert "did not pass" in bench_force_net.write_record(r, model, "tfg bench")
+    assert not (model / "mcu_bench.json").exists()

@@ -10,7 +10,13 @@ import pytest
 import torch
 
 from tfg.nn import int8_ref, qat, quantize, synthetic
-from tfg.nn.train import VALIDATION_SEED_OFFSET, load_checkpoint, train
+from tfg.nn.train import (
+    VALIDATION_SEED_OFFSET,
+    load_checkpoint,
+    load_config,
+    make_data,
+    train,
+)
 
 MODEL_DIR = Path(__file__).resolve().parents[3] / "models" / "force_net"
 INT8_VS_FLOAT_BOUND_N = 0.45  # 1 % of the 45 N full scale, RMS
@@ -46,8 +52,11 @@ def test_weights_are_symmetric_per_output_channel() -> None:
 
 def test_shipped_model_int8_error_is_within_the_bound(shipped) -> None:
     model, qmodel = shipped
-    held_out = synthetic.generate(150, seed=VALIDATION_SEED_OFFSET + 77)
+    # Held out from the data set it was trained and calibrated on (config.json says which).
+    kind = load_config(MODEL_DIR)[1]["training"].get("data_kind", "synthetic")
+    held_out = make_data(kind, 150, seed=VALIDATION_SEED_OFFSET + 77)
     report = quantize.evaluate(qmodel, model, held_out)
+    assert max(report.per_task_int8_vs_float_rmse_N.values()) <= INT8_VS_FLOAT_BOUND_N
     assert report.int8_vs_float_rmse_N <= INT8_VS_FLOAT_BOUND_N
     # Inputs beyond the calibrated range are clamped (and counted): allow a rare one.
     assert report.input_clamped <= 1e-4 * len(held_out) * (4 * 256 + 3)

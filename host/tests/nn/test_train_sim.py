@@ -38,19 +38,40 @@ def test_training_on_sim_reports_error_per_task():
     assert len(result.val_per_task_rmse_N) >= 2
 
 
-def test_cli_trains_and_quantizes_on_sim_and_records_the_data(tmp_path: Path):
+def test_cli_trains_and_quantizes_on_sim_by_default_and_records_the_data(tmp_path: Path):
     out = tmp_path / "m"
     cmd = [sys.executable, "-m", "tfg.cli.main"]
-    r = subprocess.run(cmd + ["train", "force-net", "--data", "sim", "--samples", "40",
+    r = subprocess.run(cmd + ["train", "force-net", "--samples", "40",  # --data sim: default
                               "--epochs", "1", "--val-samples", "12", "--out", str(out)],
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
     training = json.loads((out / "config.json").read_text())["training"]
     assert training["data"] == DATA_KINDS["sim"] and "--data sim" in training["command"]
     r = subprocess.run(cmd + ["quantize", "--model", str(out), "--calib-samples", "24",
-                              "--eval-samples", "12", "--json"],
+                              "--eval-samples", "12", "--qat-epochs", "1", "--json"],
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
     q = json.loads((out / "quantized.json").read_text())["meta"]
     assert q["calibration"]["data"] == DATA_KINDS["sim"]
     assert q["evaluation_data"] == DATA_KINDS["sim"]
+    assert set(q["evaluation"]["per_task_float_rmse_N"]) == set(
+        q["evaluation"]["per_task_int8_vs_float_rmse_N"])
+    training = json.loads((out / "config.json").read_text())["training"]
+    assert training["qat"]["data"] == DATA_KINDS["sim"]  # fine-tuned on what it trained on
+    r = subprocess.run(cmd + ["export", "--model", str(out)], capture_output=True, text=True,
+                       timeout=120)
+    assert r.returncode == 0, r.stderr
+    card = (out / "MODEL_CARD.md").read_text()
+    assert "hil_sim demonstrations" in card and "Synthetic stand-in" not in card
+    assert "| **all** |" in card and "--data sim" in card
+    assert "simulated, not real recordings" in (out / "force_net_model.h").read_text()
+
+
+def test_qat_fine_tunes_on_the_training_draw_of_the_models_data_set():
+    from tfg.nn.qat import qat_data
+    from tfg.nn.train import to_tensors
+
+    sim = qat_data(6, seed=2, data_kind="sim")
+    assert np.array_equal(sim.force_N.numpy(), to_tensors(make_data("sim", 6, 2)).force_N.numpy())
+    syn = qat_data(6, seed=2, data_kind="synthetic")
+    assert not np.array_equal(sim.force_N.numpy(), syn.force_N.numpy())

@@ -213,10 +213,14 @@ static void test_blocked_move_released_by_the_obstacle_arrives(void **state)
 static void test_a_low_ceiling_limits_the_speed(void **state)
 {
     (void)state;
+    // 2 N: 12 counts, 10 over the running friction, 61 um/s each, both fingers, 3/4: 915 um/s.
     assert_int_equal(pos_ctrl_move(&pc, 10000, 20000, 2000), TFG_ERR_LIMIT_SPEED);
-    assert_int_equal(pc.speed_um_s, 2000 * pc.cfg.speed_per_N_um_s / 1000);
-    assert_int_equal(pos_ctrl_move(&pc, 10000, 20000, 10000), TFG_OK); // 10 N: 25 mm/s allowed
-    assert_int_equal(pc.speed_um_s, 20000);
+    assert_int_equal(pc.speed_um_s, pos_ctrl_ceiling_speed_um_s(&pc));
+    assert_in_range(pc.speed_um_s, 850, 950);
+    assert_int_equal(pos_ctrl_move(&pc, 10000, 15000, 0), TFG_OK); // 45 N: ~20 mm/s allowed
+    assert_int_equal(pc.speed_um_s, 15000);
+    assert_int_equal(pos_ctrl_move(&pc, 10000, 25000, 45000), TFG_ERR_LIMIT_SPEED);
+    assert_in_range(pc.speed_um_s, 19000, 22000);
 }
 
 static void test_blocked_lets_go_before_pressing_again(void **state)

@@ -25,7 +25,7 @@ from hil_sim.scenarios.grip_rig import SIM_UNIT_CALIB, PlantRig, load_calib
 
 RANGE_mN = (450, 700, 1000, 2000, 5000, 10000, 20000, 30000, 45000)
 CONTACT_CASES = (("block", 1000), ("block", 2000), ("block", 5000), ("tofu", 3500),
-                 ("tomato", 3750), ("chip", 800), ("dropper", 1900))
+                 ("tomato", 3750), ("chip", 800), ("dropper", 1900), ("vine_tomato", 3500))
 
 
 def _wait(rig: PlantRig, state: str, limit_ms: int = 15000) -> None:

@@ -26,6 +26,8 @@ it bounds the time from below whatever the memory system does.
 
 from __future__ import annotations
 
+import datetime
+import json
 import re
 from pathlib import Path
 
@@ -33,6 +35,8 @@ from tfg.cli.bench_nn import CPU_HZ, CYCLES_PER_INSTR, run_qemu_image
 
 ELF_REL = Path("build/stm32/bench/stm32/tfg_force_net_bench.elf")
 MODEL_C_REL = Path("models/force_net/force_net_model.c")
+MODEL_H_REL = Path("models/force_net/force_net_model.h")
+RECORD_FORMAT = "tfg-mcu-bench/1"
 FLASH_WAIT_STATES = 5
 FLASH_LINE_BYTES = 16
 #: The issue's targets (issue 6, "MCU cost").
@@ -169,6 +173,55 @@ def run_model_bench(elf: Path, qemu: str = "qemu-system-arm", timeout_s: float =
                    "cycles_per_instr_model": CYCLES_PER_INSTR,
                    "flash_wait_states": FLASH_WAIT_STATES})
     return result
+
+
+def model_dir() -> Path:
+    """The exported model the repo builds with (models/force_net)."""
+    return _repo_root() / MODEL_C_REL.parent
+
+
+def exported_hash(model_h: Path) -> str | None:
+    """FORCE_NET_MODEL_HASH_HEX of a generated header, or None if it is not there."""
+    try:
+        m = re.search(r'_MODEL_HASH_HEX "([0-9a-f]+)"', model_h.read_text())
+    except OSError:
+        return None
+    return m[1] if m else None
+
+
+def record(r: dict, command: str, today: datetime.date | None = None) -> dict:
+    """The figures the model card quotes (export.MCU_BENCH_FILE), from a passing run."""
+    fp = r["footprint"]
+    paths = {p["path"]: {k: p[k] for k in ("runs", "instr", "instr_min", "est_cycles",
+                                             "floor_ms")} | {"est_ms": round(p["est_ms"], 4)}
+             for p in r["paths"]}
+    for p in paths.values():
+        p["floor_ms"] = round(p["floor_ms"], 4)
+    return {"format": RECORD_FORMAT, "model_hash": r["hash"], "command": command,
+            "date": (today or datetime.date.today()).isoformat(),
+            "machine": "QEMU netduinoplus2, -icount shift=0: exact instruction counts",
+            "cycle_model": f"estimated as instructions x {CYCLES_PER_INSTR:.3f} + MACs/"
+                           f"{FLASH_LINE_BYTES} x {FLASH_WAIT_STATES} flash wait states",
+            "macs": r["macs"], "arena_static_bytes": fp["arena"],
+            "model_flash_bytes": fp["model_rodata"] + fp["model_other"],
+            "kernel_code_bytes": fp["kernel_code"], "bit_exact": r["bit_exact"],
+            "c": paths["c"], "simd": paths["simd"]}
+
+
+def write_record(r: dict, out_dir: Path, command: str) -> str:
+    """Write out_dir/mcu_bench.json if r is a passing run of the model exported there; returns
+    what happened, in one line."""
+    from tfg.nn.export import MCU_BENCH_FILE
+
+    want = exported_hash(out_dir / MODEL_H_REL.name)
+    if not (r["pass"] and r["bit_exact"] and r["verified"]):
+        return "not recorded: the run did not pass"
+    if want != r["hash"]:
+        return (f"not recorded: the image runs model {r['hash']}, {out_dir} exports {want} "
+                "(rebuild the bench image)")
+    path = out_dir / MCU_BENCH_FILE
+    path.write_text(json.dumps(record(r, command), indent=2, sort_keys=True) + "\n")
+    return f"recorded in {path} (run `tfg export` to put it in the model card)"
 
 
 def _verdict(ok: bool) -> str:

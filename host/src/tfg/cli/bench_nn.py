@@ -45,7 +45,11 @@ def add_parser(bench_sub: argparse._SubParsersAction) -> None:
     nn.add_argument("--json", action="store_true", help="print results as JSON")
     nn.add_argument("--model", action="store_true",
                     help="the whole exported force network instead (tfg_force_net_bench.elf): "
-                         "instructions per inference and per layer, ms at 168 MHz, flash, arena")
+                         "instructions per inference and per layer, ms at 168 MHz, flash, arena; "
+                         "a passing run of the model in models/force_net is recorded in its "
+                         "mcu_bench.json, which the model card quotes")
+    nn.add_argument("--no-record", action="store_true",
+                    help="with --model: do not write models/force_net/mcu_bench.json")
     nn.set_defaults(run=_run_nn)
 
 
@@ -118,6 +122,11 @@ def _run_nn(args: argparse.Namespace) -> int:
         result = bench_mod.run_model_bench(args.elf or bench_mod.default_elf(), args.qemu,
                                            args.timeout)
         ok = result["pass"] and result["bit_exact"] and result["verified"]
+        if not args.no_record:
+            elf = f" --elf {args.elf}" if args.elf else ""
+            note = bench_mod.write_record(result, bench_mod.model_dir(),
+                                          f"tfg bench nn --model{elf}")
+            print(note, file=sys.stderr)
     else:
         bench_mod = sys.modules[__name__]
         result = run_bench(args.elf or _default_elf(), args.qemu, args.timeout)

@@ -73,7 +73,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     d.add_argument("--out", default="calib/default_reference.json", metavar="JSON")
     d.set_defaults(run=_run_default)
     t = csub.add_parser("thermal", help="the 20 %% PWM / 20 min thermal drift test",
-                        description="Hold at the force 20 %% PWM gives at the calibration "
+                        description="Hold at the force 20 % PWM gives at the calibration "
                                     "temperature for 20 min, once per thermal compensation "
                                     "mode (none, sensor, model); print each mode's drift, "
                                     "draw force against time.")
@@ -85,7 +85,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="hold length, simulated minutes (default 20, the paper's)")
     t.add_argument("--period-us", type=int, default=100_000, choices=(1000, 10_000, 100_000),
                    help="bus cycle during the hold (default 100000: nothing moves in a hold, "
-                        "and 10 ms gives the same figures to 0.05 %%)")
+                        "and 10 ms gives the same drift at the end to ~0.05 %%)")
     t.add_argument("--rig", choices=("servo", "plant"), default="servo",
                    help="servo: both shafts against rigid stops (the headline); plant: a "
                         "stiff block in the gripper plant (friction hides small drift)")

@@ -39,10 +39,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     fn = train_sub.add_parser(
         "force-net", help="the force adaptation network (synthetic stand-in or hil_sim data)",
         description="Train the force adaptation network (wrist view + tactile + proprio -> "
-                    "target grip force, MSE) on the synthetic stand-in data set "
-                    "(tfg.nn.synthetic, the default) or on hil_sim demonstrations (--data "
-                    "sim: scripted grasps of the five objects in the plant and tactile pad "
-                    "model, hil_sim.datasets.force_demos). Writes weights.pt (plain "
+                    "target grip force, MSE) on hil_sim demonstrations (--data sim, the "
+                    "default: scripted grasps of the five objects in the plant and tactile "
+                    "pad model, hil_sim.datasets.force_demos) or on the synthetic stand-in "
+                    "(--data synthetic, tfg.nn.synthetic). Writes weights.pt (plain "
                     "state_dict) and config.json (config + normalisation + data).")
     fn.add_argument("--out", type=Path, default=Path(DEFAULT_MODEL_DIR),
                     help=f"checkpoint directory (default {DEFAULT_MODEL_DIR})")
@@ -59,9 +59,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                     help="torch CPU threads (default: torch's choice)")
     fn.add_argument("--val-samples", type=_positive_int, default=1000,
                     help="held-out samples for the reported RMSE (default 1000)")
-    fn.add_argument("--data", choices=("synthetic", "sim"), default="synthetic",
-                    help="training data: synthetic stand-in (default) or hil_sim "
-                         "demonstrations")
+    fn.add_argument("--data", choices=("synthetic", "sim"), default="sim",
+                    help="training data: hil_sim demonstrations (default) or the "
+                         "synthetic stand-in")
     fn.add_argument("--workers", type=_positive_int, default=1,
                     help="processes generating --data sim trials (default 1; same data "
                          "for any count)")
@@ -73,7 +73,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                     "(synthetic or hil_sim demonstrations, from its config.json), quantize to "
                     "int8 (design/int8.md), run the integer reference over held-out data and "
                     "report float vs int8 force error. Writes quantized.json beside the "
-                    "checkpoint. (--qat-epochs fine-tunes on the synthetic set either way.)")
+                    "checkpoint. --qat-epochs fine-tunes on the training draw of that same "
+                    "data set first.")
     q.add_argument("--model", type=Path, default=Path(DEFAULT_MODEL_DIR),
                    help=f"checkpoint directory (default {DEFAULT_MODEL_DIR})")
     q.add_argument("--calib-samples", type=_positive_int, default=1000)
@@ -115,9 +116,7 @@ def _run_train(args: argparse.Namespace) -> int:
                    data_kind=args.data, workers=args.workers)
     command = (f"tfg train force-net --out {args.out} --samples {args.samples} "
                f"--epochs {args.epochs} --seed {args.seed} --batch-size {args.batch_size} "
-               f"--lr {args.lr} --attention {args.attention}")
-    if args.data != "synthetic":  # the default stays out of the recorded command
-        command += f" --data {args.data}"
+               f"--lr {args.lr} --attention {args.attention} --data {args.data}")
     save_checkpoint(result.model, args.out, {
         "command": command, "data": DATA_KINDS[args.data], "data_kind": args.data,
         "samples": args.samples, "epochs": args.epochs, "seed": args.seed,
@@ -146,17 +145,20 @@ def _run_quantize(args: argparse.Namespace) -> int:
     _, doc = load_config(args.model)
     training = dict(doc.get("training", {}))
     seed = int(training.get("seed", 0))
+    data_kind = str(training.get("data_kind", "synthetic"))
+    if data_kind not in DATA_KINDS:
+        raise ValueError(f"{args.model}: config.json names data set {data_kind!r}, which this "
+                         f"tfg does not know (one of {', '.join(DATA_KINDS)}): retrain it")
     qat_losses: list[float] = []
     if args.qat_epochs:
         from tfg.nn.qat import qat_data, qat_finetune
 
-        qat_losses = qat_finetune(model, qat_data(int(training.get("samples", 4000)), seed),
-                                  epochs=args.qat_epochs, seed=seed,
-                                  log=lambda line: print(line, file=sys.stderr))
-        training["qat"] = {"epochs": args.qat_epochs,
+        qat_losses = qat_finetune(
+            model, qat_data(int(training.get("samples", 4000)), seed, data_kind),
+            epochs=args.qat_epochs, seed=seed, log=lambda line: print(line, file=sys.stderr))
+        training["qat"] = {"epochs": args.qat_epochs, "data": DATA_KINDS[data_kind],
                            "final_loss": round(qat_losses[-1], 6)}
         save_checkpoint(model, args.model, training)
-    data_kind = str(training.get("data_kind", "synthetic"))
     if data_kind == "synthetic":
         qmodel = quantize.quantize_checkpoint(model, args.model, args.calib_samples, seed)
     else:  # calibrate on the data the model was trained for (a draw it never saw)
@@ -172,6 +174,10 @@ def _run_quantize(args: argparse.Namespace) -> int:
         "int8_vs_float_max_N": round(report.int8_vs_float_max_N, 4),
         "per_task_int8_vs_float_rmse_N": {k: round(v, 4) for k, v in
                                           report.per_task_int8_vs_float_rmse_N.items()},
+        "per_task_float_rmse_N": {k: round(v, 4) for k, v in
+                                  report.per_task_float_rmse_N.items()},
+        "per_task_int8_rmse_N": {k: round(v, 4) for k, v in
+                                 report.per_task_int8_rmse_N.items()},
         "input_clamped": report.input_clamped, "qat_epochs": args.qat_epochs}
     path = qmodel.save(args.model)
     if args.json:

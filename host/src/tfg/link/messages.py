@@ -19,9 +19,9 @@ from tfg.link.codec import F, LinkError, Message, MsgClass, MsgSpec
 
 PROTO_VERSION = 1
 """Protocol version in every frame header and in the handshake."""
-SCHEMA_HASH = 0xA8380B63
+SCHEMA_HASH = 0xA07B47D1
 """First 4 bytes (little-endian) of SCHEMA_SHA256: the handshake compares it."""
-SCHEMA_SHA256 = "630b38a85687529933c62d506dd8e1e581aba3672f1e90e3a9e80dc3d4a5c00e"
+SCHEMA_SHA256 = "d1477ba0513644a1f8515e043575ded4a353f9959d3472a2d555fd7418ea5f9f"
 """SHA-256 of the canonical JSON of the schema's wire content (not its doc strings)."""
 MAX_PAYLOAD = 320
 """Longest payload of any frame (bytes)."""
@@ -217,6 +217,10 @@ class Mode(IntEnum):
     """this unit is the finger-ring leader: reports width, applies feedback force"""
     TELEOP_FOLLOWER = 3
     """this unit follows a leader's width over the link"""
+    ADAPTIVE = 4
+    """force control as FORCE, and while holding the on-board force network (RETAF) sets the target
+    from tactile + visual_tokens; refused (NN_* / LINK_UNSUPPORTED) without a working network
+    """
 
 
 class StopMode(IntEnum):
@@ -254,7 +258,9 @@ class EventKind(IntEnum):
 
 
 class Fault(IntFlag):
-    """Latched fault flags; any set flag puts the gripper in its safe state."""
+    """Fault flags; each bit's doc says what the firmware does about it (the safe state: hold at the
+    present force, clamped, or open).
+    """
 
     SERVO_LOST = 1 << 0
     """a servo stopped answering on the bus"""
@@ -267,7 +273,9 @@ class Fault(IntFlag):
     BUS = 1 << 4
     """the servo bus failed repeatedly"""
     TACTILE = 1 << 5
-    """a tactile pad is disconnected or broken"""
+    """a tactile pad is disconnected or broken (set while it lasts): the grasp goes on with force
+    control and ignores that pad
+    """
     CALIB = 1 << 6
     """calibration missing or invalid"""
     LINK_TIMEOUT = 1 << 7
@@ -394,7 +402,8 @@ class Stop(Message):
 
 @dataclass
 class SetMode(Message):
-    """Switch control mode (only while IDLE; otherwise refused). (command, to device, ID 0x06)
+    """Switch control mode (only while IDLE; otherwise refused). ADAPTIVE turns the force network's
+    adaptation on, any other mode turns it off. (command, to device, ID 0x06)
 
     mode: new mode
     """

@@ -41,7 +41,7 @@ def measure(rate_hz: float, hold_s: float = 1.0, seed: int = 3) -> dict:
     gripper.connect()
     app = ForceNetApp(rig.fw)
     app.set_rate(rate_hz)
-    app.enable(True)
+    gripper.set_mode("adaptive")  # adaptation on, over the link
     rng = np.random.default_rng(seed)
     frame = [0]
 

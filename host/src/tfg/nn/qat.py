@@ -14,10 +14,10 @@ from collections.abc import Callable
 
 import torch
 
-from tfg.nn import graph, synthetic
+from tfg.nn import graph
 from tfg.nn.model import ForceNet
 from tfg.nn.quantize import SOFTMAX_SCALE, SOFTMAX_ZP, act_qparams, calibrate
-from tfg.nn.train import Tensors, to_tensors
+from tfg.nn.train import Tensors, make_data, to_tensors
 
 
 def fake_quant(x: torch.Tensor, scale: float, zp: int) -> torch.Tensor:
@@ -76,6 +76,7 @@ def qat_finetune(model: ForceNet, data: Tensors, epochs: int = 3, lr: float = 5e
     return losses
 
 
-def qat_data(samples: int, seed: int) -> Tensors:
-    """Fine-tuning data: the training draw of ``seed`` (same as tfg train used)."""
-    return to_tensors(synthetic.generate(samples, seed))
+def qat_data(samples: int, seed: int, data_kind: str = "synthetic") -> Tensors:
+    """Fine-tuning data: the training draw of ``seed`` from data set ``data_kind`` (the one
+    tfg train used: config.json's training["data_kind"])."""
+    return to_tensors(make_data(data_kind, samples, seed))

@@ -388,6 +388,8 @@ class QuantReport:
     int8_vs_float_max_N: float
     per_task_int8_vs_float_rmse_N: dict[str, float]
     input_clamped: int
+    per_task_float_rmse_N: dict[str, float] = field(default_factory=dict)  # vs label
+    per_task_int8_rmse_N: dict[str, float] = field(default_factory=dict)  # vs label
 
 
 def evaluate(qmodel: QModel, model: ForceNet, batch: synthetic.SyntheticBatch) -> QuantReport:
@@ -404,14 +406,19 @@ def evaluate(qmodel: QModel, model: ForceNet, batch: synthetic.SyntheticBatch) -
         clamped += r.input_clamped
     label = batch.force_N.astype(np.float64)
     diff = f_int - f_float
-    per_task = {name: float(np.sqrt(np.mean(diff[batch.task == k] ** 2)))
+
+    def per_task(err: np.ndarray) -> dict[str, float]:
+        return {name: float(np.sqrt(np.mean(err[batch.task == k] ** 2)))
                 for k, name in enumerate(synthetic.TASKS) if np.any(batch.task == k)}
+
     return QuantReport(samples=len(batch),
                        float_rmse_N=float(np.sqrt(np.mean((f_float - label) ** 2))),
                        int8_rmse_N=float(np.sqrt(np.mean((f_int - label) ** 2))),
                        int8_vs_float_rmse_N=float(np.sqrt(np.mean(diff**2))),
                        int8_vs_float_max_N=float(np.max(np.abs(diff))),
-                       per_task_int8_vs_float_rmse_N=per_task, input_clamped=clamped)
+                       per_task_int8_vs_float_rmse_N=per_task(diff), input_clamped=clamped,
+                       per_task_float_rmse_N=per_task(f_float - label),
+                       per_task_int8_rmse_N=per_task(f_int - label))
 
 
 def quantize_checkpoint(model: ForceNet, model_dir: Path | None, calib_samples: int = 1000,
