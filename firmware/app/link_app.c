@@ -14,6 +14,11 @@
 
 _Static_assert(FORCE_CALIB_REC_BYTES <= LINK_SRV_CALIB_MAX_BYTES, "record fits the link buffer");
 _Static_assert(HAL_SYS_UID_BYTES == LINK_HELLO_REPLY_UNIT_SERIAL_COUNT, "serial is the MCU UID");
+_Static_assert(LINK_CALIB_DRIVE_PWM_COUNT == FORCE_N_FINGERS, "one calib_drive PWM per finger");
+_Static_assert(LINK_THERMAL_MODE_MODEL == (int)FORCE_THERMAL_MODEL &&
+                   LINK_THERMAL_MODE_SENSOR == (int)FORCE_THERMAL_SENSOR &&
+                   LINK_THERMAL_MODE_NONE == (int)FORCE_THERMAL_NONE,
+               "the schema's thermal modes are the firmware's");
 
 #define RX_CHUNK 64u  // bytes read from hal_link per call
 #define TX_CHUNK 128u // bytes pulled from the queue per write
@@ -237,6 +242,23 @@ static tfg_err_t op_set_mode(uint32_t now_us, uint8_t mode)
     return rc;
 }
 
+// Calibration drive: only in plain force mode (not position, not ADAPTIVE, where something
+// else owns the PWM); the grasp machine checks ready and IDLE/CALIBRATING itself.
+static tfg_err_t op_calib_drive(uint32_t now_us, const int16_t pwm[2])
+{
+    if (grip_app_mode() != GRIP_MODE_FORCE || force_net_app_enabled()) {
+        return TFG_ERR_GRASP_MODE;
+    }
+    const int16_t p[FORCE_N_FINGERS] = {pwm[0], pwm[1]};
+    return grip_app_calib_drive(now_us, p);
+}
+
+static tfg_err_t op_set_thermal_mode(uint32_t now_us, uint8_t mode)
+{
+    (void)now_us;
+    return grip_app_set_thermal_mode(mode); // link_thermal_mode_t = force_thermal_mode_t
+}
+
 static tfg_err_t op_reboot(uint32_t now_us, bool bootloader)
 {
     if (bootloader && !hal_sys_has_bootloader()) {
@@ -270,6 +292,8 @@ static const link_srv_ops_t grip_ops = {
     .tactile_baseline = tactile_link_baseline,
     .tactile_request = tactile_link_request,
     .tactile_chunk = tactile_link_chunk,
+    .calib_drive = op_calib_drive,
+    .set_thermal_mode = op_set_thermal_mode,
 };
 
 void link_app_init(uint32_t now_us, uint32_t control_period_us)

@@ -234,6 +234,10 @@ static void dispatch(link_srv_t *s, const link_msg_t *m, uint16_t seq, uint32_t 
     case LINK_MSG_CLEAR_FAULTS:
         link_srv_on_clear_faults(s, m->u.clear_faults.fault_mask, seq, now_us);
         break;
+    case LINK_MSG_CALIB_DRIVE:
+    case LINK_MSG_SET_THERMAL_MODE:
+        link_srv_on_calib_cmd(s, m, seq, now_us);
+        break;
     case LINK_MSG_VISUAL_TOKENS:
         ack_result(s, m->id, seq, link_visual_on_chunk(&m->u.visual_tokens, now_us), now_us);
         break;

@@ -70,6 +70,11 @@ typedef struct {
     /// Next tactile_chunk to send, streaming every decimation-th scan (0: requested ones only);
     /// false if none. NULL: no tactile frames.
     bool (*tactile_chunk)(uint16_t decimation, link_tactile_chunk_t *out);
+    /// calib_drive: raw PWM per finger (counts, schema-checked); refused outside IDLE /
+    /// calibrating in force mode. NULL: no calibration drive, refused.
+    tfg_err_t (*calib_drive)(uint32_t now_us, const int16_t pwm[2]);
+    /// set_thermal_mode: link_thermal_mode_t. NULL: fixed compensation, refused.
+    tfg_err_t (*set_thermal_mode)(uint32_t now_us, uint8_t mode);
 } link_srv_ops_t;
 
 /// Counters since init.

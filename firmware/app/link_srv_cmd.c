@@ -150,3 +150,15 @@ void link_srv_on_clear_faults(link_srv_t *s, uint32_t mask, uint16_t seq, uint32
     }
     link_srv_done(s, LINK_MSG_CLEAR_FAULTS, seq, TFG_OK, 0, now_us);
 }
+
+void link_srv_on_calib_cmd(link_srv_t *s, const link_msg_t *m, uint16_t seq, uint32_t now_us)
+{
+    tfg_err_t rc = TFG_ERR_LINK_UNSUPPORTED;
+    if (m->id == LINK_MSG_CALIB_DRIVE && s->ops->calib_drive != NULL) {
+        rc = s->ops->calib_drive(now_us, m->u.calib_drive.pwm);
+    } else if (m->id == LINK_MSG_SET_THERMAL_MODE && s->ops->set_thermal_mode != NULL) {
+        rc = s->ops->set_thermal_mode(now_us, m->u.set_thermal_mode.thermal_mode);
+    }
+    // A clamp (LIMIT_*) still drives: link_srv_done acks it as executed with the code.
+    link_srv_done(s, m->id, seq, rc, 0, now_us);
+}

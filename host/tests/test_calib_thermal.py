@@ -47,10 +47,12 @@ def test_text_report_names_each_mode_and_the_paper_figure(tmp_path: Path, capsys
     assert "paper ~9 %" in text and "max |drift|" in text
 
 
-def test_a_real_unit_is_refused_with_what_it_needs(capsys) -> None:
+def test_a_real_unit_without_a_gauge_is_refused_with_what_it_needs(capsys) -> None:
     assert main(["calib", "thermal", "--port", "/dev/ttyACM0"]) == 2
     err = capsys.readouterr().err
-    assert "host link" in err and "load cell" in err and "--sim" in err
+    assert "--gauge serial --gauge-port" in err and "load-cell board" in err
+    assert main(["calib", "thermal", "--port", "/dev/ttyACM0", "--gauge", "serial"]) == 2
+    assert "needs --gauge-port" in capsys.readouterr().err
 
 
 def test_unknown_modes_are_refused(capsys) -> None:

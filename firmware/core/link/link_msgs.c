@@ -101,6 +101,8 @@ static const link_msg_info_t link_msg_infos[LINK_N_MSGS] = {
     {"tactile_request", LINK_MSG_TACTILE_REQUEST, LINK_CLASS_COMMAND, LINK_DIR_TO_DEVICE, LINK_MSG_ACK, false, 1u, 1u, 0u},
     {"ping", LINK_MSG_PING, LINK_CLASS_COMMAND, LINK_DIR_TO_DEVICE, LINK_MSG_PONG, false, 4u, 4u, 0u},
     {"clear_faults", LINK_MSG_CLEAR_FAULTS, LINK_CLASS_COMMAND, LINK_DIR_TO_DEVICE, LINK_MSG_ACK, false, 4u, 4u, 0u},
+    {"calib_drive", LINK_MSG_CALIB_DRIVE, LINK_CLASS_COMMAND, LINK_DIR_TO_DEVICE, LINK_MSG_ACK, false, 8u, 8u, 0u},
+    {"set_thermal_mode", LINK_MSG_SET_THERMAL_MODE, LINK_CLASS_COMMAND, LINK_DIR_TO_DEVICE, LINK_MSG_ACK, false, 1u, 1u, 0u},
     {"ack", LINK_MSG_ACK, LINK_CLASS_REPLY, LINK_DIR_TO_HOST, 0u, false, 9u, 9u, 0u},
     {"hello_reply", LINK_MSG_HELLO_REPLY, LINK_CLASS_REPLY, LINK_DIR_TO_HOST, 0u, true, 45u, 320u, 0u},
     {"calib_chunk", LINK_MSG_CALIB_CHUNK, LINK_CLASS_REPLY, LINK_DIR_TO_HOST, 0u, false, 12u, 268u, 1u},
@@ -129,6 +131,11 @@ bool link_stop_mode_valid(uint32_t v)
 bool link_event_kind_valid(uint32_t v)
 {
     return v < LINK_EVENT_KIND_COUNT;
+}
+
+bool link_thermal_mode_valid(uint32_t v)
+{
+    return v < LINK_THERMAL_MODE_COUNT;
 }
 
 tfg_err_t link_hello_encode(const link_hello_t *m, uint8_t *buf, size_t cap, size_t *n_out)
@@ -672,6 +679,67 @@ tfg_err_t link_clear_faults_decode(link_clear_faults_t *m, const uint8_t *buf, s
     return TFG_OK;
 }
 
+tfg_err_t link_calib_drive_encode(const link_calib_drive_t *m, uint8_t *buf, size_t cap, size_t *n_out)
+{
+    size_t len = 8u;
+    if (buf == NULL || n_out == NULL || cap < len) {
+        return TFG_ERR_LINK_ARG;
+    }
+    for (size_t i = 0u; i < LINK_CALIB_DRIVE_PWM_COUNT; i++) {
+        link_put_i16(&buf[0u + 2u * i], m->pwm[i]);
+    }
+    link_put_u32(&buf[4u], m->magic);
+    *n_out = len;
+    return TFG_OK;
+}
+
+tfg_err_t link_calib_drive_decode(link_calib_drive_t *m, const uint8_t *buf, size_t n)
+{
+    if (n < 8u) {
+        return TFG_ERR_LINK_PAYLOAD_SHORT;
+    }
+    if (n > 8u) {
+        return TFG_ERR_LINK_PAYLOAD_LONG;
+    }
+    for (size_t i = 0u; i < LINK_CALIB_DRIVE_PWM_COUNT; i++) {
+        m->pwm[i] = link_get_i16(&buf[0u + 2u * i]);
+        if (m->pwm[i] < -300 || m->pwm[i] > 300) {
+            return TFG_ERR_LINK_FIELD_RANGE;
+        }
+    }
+    m->magic = link_get_u32(&buf[4u]);
+    if (m->magic < 1128352836u || m->magic > 1128352836u) {
+        return TFG_ERR_LINK_FIELD_RANGE;
+    }
+    return TFG_OK;
+}
+
+tfg_err_t link_set_thermal_mode_encode(const link_set_thermal_mode_t *m, uint8_t *buf, size_t cap, size_t *n_out)
+{
+    size_t len = 1u;
+    if (buf == NULL || n_out == NULL || cap < len) {
+        return TFG_ERR_LINK_ARG;
+    }
+    link_put_u8(&buf[0u], m->thermal_mode);
+    *n_out = len;
+    return TFG_OK;
+}
+
+tfg_err_t link_set_thermal_mode_decode(link_set_thermal_mode_t *m, const uint8_t *buf, size_t n)
+{
+    if (n < 1u) {
+        return TFG_ERR_LINK_PAYLOAD_SHORT;
+    }
+    if (n > 1u) {
+        return TFG_ERR_LINK_PAYLOAD_LONG;
+    }
+    m->thermal_mode = link_get_u8(&buf[0u]);
+    if (!link_thermal_mode_valid(m->thermal_mode)) {
+        return TFG_ERR_LINK_FIELD_RANGE;
+    }
+    return TFG_OK;
+}
+
 tfg_err_t link_ack_encode(const link_ack_t *m, uint8_t *buf, size_t cap, size_t *n_out)
 {
     size_t len = 9u;
@@ -1103,22 +1171,26 @@ const link_msg_info_t *link_msg_find(uint8_t id)
         return &link_msg_infos[16];
     case LINK_MSG_CLEAR_FAULTS:
         return &link_msg_infos[17];
-    case LINK_MSG_ACK:
+    case LINK_MSG_CALIB_DRIVE:
         return &link_msg_infos[18];
-    case LINK_MSG_HELLO_REPLY:
+    case LINK_MSG_SET_THERMAL_MODE:
         return &link_msg_infos[19];
-    case LINK_MSG_CALIB_CHUNK:
+    case LINK_MSG_ACK:
         return &link_msg_infos[20];
-    case LINK_MSG_PONG:
+    case LINK_MSG_HELLO_REPLY:
         return &link_msg_infos[21];
-    case LINK_MSG_EVENT:
+    case LINK_MSG_CALIB_CHUNK:
         return &link_msg_infos[22];
-    case LINK_MSG_STATE:
+    case LINK_MSG_PONG:
         return &link_msg_infos[23];
-    case LINK_MSG_TACTILE_CHUNK:
+    case LINK_MSG_EVENT:
         return &link_msg_infos[24];
-    case LINK_MSG_LINK_STATUS:
+    case LINK_MSG_STATE:
         return &link_msg_infos[25];
+    case LINK_MSG_TACTILE_CHUNK:
+        return &link_msg_infos[26];
+    case LINK_MSG_LINK_STATUS:
+        return &link_msg_infos[27];
     default:
         return NULL;
     }
@@ -1164,6 +1236,10 @@ tfg_err_t link_msg_decode(link_msg_t *m, uint8_t id, const uint8_t *buf, size_t 
         return link_ping_decode(&m->u.ping, buf, n);
     case LINK_MSG_CLEAR_FAULTS:
         return link_clear_faults_decode(&m->u.clear_faults, buf, n);
+    case LINK_MSG_CALIB_DRIVE:
+        return link_calib_drive_decode(&m->u.calib_drive, buf, n);
+    case LINK_MSG_SET_THERMAL_MODE:
+        return link_set_thermal_mode_decode(&m->u.set_thermal_mode, buf, n);
     case LINK_MSG_ACK:
         return link_ack_decode(&m->u.ack, buf, n);
     case LINK_MSG_HELLO_REPLY:
@@ -1224,6 +1300,10 @@ tfg_err_t link_msg_encode(const link_msg_t *m, uint8_t *buf, size_t cap, size_t 
         return link_ping_encode(&m->u.ping, buf, cap, n_out);
     case LINK_MSG_CLEAR_FAULTS:
         return link_clear_faults_encode(&m->u.clear_faults, buf, cap, n_out);
+    case LINK_MSG_CALIB_DRIVE:
+        return link_calib_drive_encode(&m->u.calib_drive, buf, cap, n_out);
+    case LINK_MSG_SET_THERMAL_MODE:
+        return link_set_thermal_mode_encode(&m->u.set_thermal_mode, buf, cap, n_out);
     case LINK_MSG_ACK:
         return link_ack_encode(&m->u.ack, buf, cap, n_out);
     case LINK_MSG_HELLO_REPLY:

@@ -14,10 +14,10 @@
 #include "tfg_err.h"
 
 #define LINK_PROTO_VERSION 1u ///< protocol version in every frame header
-#define LINK_SCHEMA_HASH UINT32_C(0xA07B47D1) ///< SHA-256 of the schema's wire content, first 4 bytes LE
+#define LINK_SCHEMA_HASH UINT32_C(0x4D6ADFCE) ///< SHA-256 of the schema's wire content, first 4 bytes LE
 #define LINK_MAX_PAYLOAD 320u ///< longest payload of any frame (bytes)
 #define LINK_CHUNK_BYTES 256u ///< data bytes per transfer chunk (bytes)
-#define LINK_N_MSGS 26u ///< messages in the schema (count)
+#define LINK_N_MSGS 28u ///< messages in the schema (count)
 #define LINK_N_ERRS 71u ///< error codes in tfg_err.h (count)
 
 /// Message IDs (the second header byte).
@@ -40,6 +40,8 @@ enum {
     LINK_MSG_TACTILE_REQUEST = 0x10, ///< command
     LINK_MSG_PING = 0x11, ///< command
     LINK_MSG_CLEAR_FAULTS = 0x12, ///< command
+    LINK_MSG_CALIB_DRIVE = 0x13, ///< command
+    LINK_MSG_SET_THERMAL_MODE = 0x14, ///< command
     LINK_MSG_ACK = 0x40, ///< reply
     LINK_MSG_HELLO_REPLY = 0x41, ///< reply
     LINK_MSG_CALIB_CHUNK = 0x42, ///< reply
@@ -131,6 +133,16 @@ typedef enum {
 #define LINK_EVENT_KIND_COUNT 9u ///< values defined (count)
 /// True if v is a defined link_event_kind_t value.
 bool link_event_kind_valid(uint32_t v);
+
+/// Thermal compensation of the force map (set_thermal_mode).
+typedef enum {
+    LINK_THERMAL_MODE_NONE = 0, ///< the calibration temperature throughout (no compensation)
+    LINK_THERMAL_MODE_SENSOR = 1, ///< the servo housing sensor taken as the winding temperature
+    LINK_THERMAL_MODE_MODEL = 2, ///< the two-node winding model, corrected by the sensor (default)
+} link_thermal_mode_t;
+#define LINK_THERMAL_MODE_COUNT 3u ///< values defined (count)
+/// True if v is a defined link_thermal_mode_t value.
+bool link_thermal_mode_valid(uint32_t v);
 
 /// Fault flags; each bit's doc says what the firmware does about it (the safe state: hold at the present force, clamped, or open).
 #define LINK_FAULT_SERVO_LOST (UINT32_C(1) << 0) ///< a servo stopped answering on the bus
@@ -382,6 +394,34 @@ tfg_err_t link_clear_faults_encode(const link_clear_faults_t *m, uint8_t *buf, s
 /// Decode n payload bytes into *m (undefined on error): PAYLOAD_SHORT/LONG, FIELD_RANGE.
 tfg_err_t link_clear_faults_decode(link_clear_faults_t *m, const uint8_t *buf, size_t n);
 
+/// calib_drive (0x13, command, to device): Calibration only (`tfg calib force`): raw PWM per
+/// finger, refused unless the grasp is IDLE (or already calibrating) in force mode and the grip is
+/// ready; clamped to the 45 N PWM; stops (back to IDLE) when the host falls silent for the host
+/// watchdog (1 s; any frame counts, so a host re-sends it at least that often). pwm 0,0 holds the
+/// fingers unpowered in the calibration drive; `stop` ends it. magic guards against stray frames.
+#define LINK_CALIB_DRIVE_LEN 8u ///< payload length (bytes)
+#define LINK_CALIB_DRIVE_PWM_COUNT 2u ///< elements in pwm
+typedef struct {
+    int16_t pwm[LINK_CALIB_DRIVE_PWM_COUNT]; ///< PWM per finger (left, right), closing positive (count, -300..300)
+    uint32_t magic; ///< must be 0x43414C44 (1128352836..1128352836)
+} link_calib_drive_t;
+/// Encode *m into buf (cap bytes); *n_out = payload length. LINK_ARG if it does not fit.
+tfg_err_t link_calib_drive_encode(const link_calib_drive_t *m, uint8_t *buf, size_t cap, size_t *n_out);
+/// Decode n payload bytes into *m (undefined on error): PAYLOAD_SHORT/LONG, FIELD_RANGE.
+tfg_err_t link_calib_drive_decode(link_calib_drive_t *m, const uint8_t *buf, size_t n);
+
+/// set_thermal_mode (0x14, command, to device): How the force map is corrected for the winding
+/// temperature (the drift test of `tfg calib thermal` compares them). Not stored: every boot starts
+/// with MODEL.
+#define LINK_SET_THERMAL_MODE_LEN 1u ///< payload length (bytes)
+typedef struct {
+    uint8_t thermal_mode; ///< compensation to use (link_thermal_mode_t)
+} link_set_thermal_mode_t;
+/// Encode *m into buf (cap bytes); *n_out = payload length. LINK_ARG if it does not fit.
+tfg_err_t link_set_thermal_mode_encode(const link_set_thermal_mode_t *m, uint8_t *buf, size_t cap, size_t *n_out);
+/// Decode n payload bytes into *m (undefined on error): PAYLOAD_SHORT/LONG, FIELD_RANGE.
+tfg_err_t link_set_thermal_mode_decode(link_set_thermal_mode_t *m, const uint8_t *buf, size_t n);
+
 /// ack (0x40, reply, to host): Answer to a command: err = OK (done or started) or why it was
 /// refused.
 #define LINK_ACK_LEN 9u ///< payload length (bytes)
@@ -570,6 +610,8 @@ typedef struct {
         link_tactile_request_t tactile_request; ///< LINK_MSG_TACTILE_REQUEST
         link_ping_t ping; ///< LINK_MSG_PING
         link_clear_faults_t clear_faults; ///< LINK_MSG_CLEAR_FAULTS
+        link_calib_drive_t calib_drive; ///< LINK_MSG_CALIB_DRIVE
+        link_set_thermal_mode_t set_thermal_mode; ///< LINK_MSG_SET_THERMAL_MODE
         link_ack_t ack; ///< LINK_MSG_ACK
         link_hello_reply_t hello_reply; ///< LINK_MSG_HELLO_REPLY
         link_calib_chunk_t calib_chunk; ///< LINK_MSG_CALIB_CHUNK

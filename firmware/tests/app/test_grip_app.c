@@ -337,8 +337,9 @@ static void test_position_mode_refuses_force_commands_and_reports_a_blocked_move
     assert_int_equal(grip_app_set_mode(now, GRIP_MODE_POSITION), TFG_OK);
     assert_int_equal(grip_app_grasp(now, 5000, 0, 0, 0), TFG_ERR_GRASP_MODE);
     assert_int_equal(grip_app_release(now, 0, 0), TFG_ERR_GRASP_MODE);
-    assert_int_equal(grip_app_move_to(now, 10000, 5000, 2000), TFG_OK);
-    for (unsigned i = 0u; i < 1500u; i++) {
+    assert_int_equal(grip_app_move_to(now, 10000, 800, 2000), TFG_OK);
+    // 0.8 mm/s (under the 2 N limit): blocked after ~1.35 s, pressing again from ~1.65 s
+    for (unsigned i = 0u; i < 2500u; i++) {
         cycle(3000);
         grip_app_host_alive(now);
     }

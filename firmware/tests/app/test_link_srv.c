@@ -140,6 +140,25 @@ static tfg_err_t f_reboot(uint32_t t, bool boot)
     return TFG_OK;
 }
 
+// Calibration drive and thermal mode of the fake.
+static int n_calib_drive;
+static int16_t last_pwm[2];
+static int16_t last_thermal_mode = -1;
+static tfg_err_t f_calib_drive(uint32_t t, const int16_t pwm[2])
+{
+    (void)t;
+    n_calib_drive++;
+    last_pwm[0] = pwm[0];
+    last_pwm[1] = pwm[1];
+    return pwm[0] > 232 ? TFG_ERR_LIMIT_PWM : TFG_OK; // a clamp: driven, and said so
+}
+static tfg_err_t f_set_thermal_mode(uint32_t t, uint8_t mode)
+{
+    (void)t;
+    last_thermal_mode = mode;
+    return TFG_OK;
+}
+
 static void f_sample_full(link_state_t *out)
 {
     f_sample(out);
@@ -161,6 +180,8 @@ static const link_srv_ops_t ops = {
     .calib_get = f_calib_get,
     .calib_put = f_calib_put,
     .reboot = f_reboot,
+    .calib_drive = f_calib_drive,
+    .set_thermal_mode = f_set_thermal_mode,
 };
 
 // A grip with only the basics: the newer commands are refused, never crash.
@@ -762,6 +783,46 @@ static void test_reboot_needs_its_magic_and_reaches_the_grip(void **state)
     assert_int_equal(n_reboot, 1);
 }
 
+static void test_calib_drive_needs_its_magic_and_reaches_the_grip_with_both_pwms(void **state)
+{
+    (void)state;
+    n_calib_drive = 0;
+    uint8_t p[8];
+    link_put_u16(p, 40u);
+    link_put_u16(&p[2], (uint16_t)-12);
+    link_put_u32(&p[4], 0x43414C45u); // one off: a stray frame
+    uint8_t wire[LINK_FRAME_MAX_WIRE];
+    size_t len = frame_raw(LINK_MSG_CALIB_DRIVE, host_seq++, p, sizeof(p), wire);
+    assert_int_equal(link_srv_rx(&srv, wire, len, 0u), len);
+    assert_int_equal(last_ack().err, TFG_ERR_LINK_FIELD_RANGE);
+    assert_int_equal(n_calib_drive, 0);
+    link_msg_t m = {.id = LINK_MSG_CALIB_DRIVE};
+    m.u.calib_drive.magic = 0x43414C44u;
+    m.u.calib_drive.pwm[0] = 40;
+    m.u.calib_drive.pwm[1] = -12;
+    send_msg(&m);
+    assert_int_equal(last_ack().err, TFG_OK);
+    assert_int_equal(n_calib_drive, 1);
+    assert_int_equal(last_pwm[0], 40);
+    assert_int_equal(last_pwm[1], -12);
+    m.u.calib_drive.pwm[0] = 300; // clamped by the grip: still an OK ack, detail the clamp
+    send_msg(&m);
+    link_ack_t a = last_ack();
+    assert_int_equal(a.err, TFG_OK);
+    assert_int_equal(a.detail, TFG_ERR_LIMIT_PWM);
+    link_msg_t t = {.id = LINK_MSG_SET_THERMAL_MODE};
+    t.u.set_thermal_mode.thermal_mode = LINK_THERMAL_MODE_SENSOR;
+    send_msg(&t);
+    assert_int_equal(last_ack().err, TFG_OK);
+    assert_int_equal(last_thermal_mode, LINK_THERMAL_MODE_SENSOR);
+    link_srv_init(&srv, &basic_ops); // a grip without them: refused, never driven
+    send_msg(&m);
+    assert_int_equal(last_ack().err, TFG_ERR_LINK_UNSUPPORTED);
+    send_msg(&t);
+    assert_int_equal(last_ack().err, TFG_ERR_LINK_UNSUPPORTED);
+    assert_int_equal(n_calib_drive, 2);
+}
+
 static void test_clear_faults_is_refused_while_their_cause_is_present(void **state)
 {
     (void)state;
@@ -810,6 +871,8 @@ int main(void)
         cmocka_unit_test_setup(test_calib_refused_by_the_grip_travels_in_the_ack, setup),
         cmocka_unit_test_setup(test_calib_get_reads_the_record_in_chunks_with_its_crc, setup),
         cmocka_unit_test_setup(test_reboot_needs_its_magic_and_reaches_the_grip, setup),
+        cmocka_unit_test_setup(test_calib_drive_needs_its_magic_and_reaches_the_grip_with_both_pwms,
+                               setup),
         cmocka_unit_test_setup(test_clear_faults_is_refused_while_their_cause_is_present, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -50,14 +50,27 @@ def build_rig(obj: str | None = "tomato", seed: int = 0, gap_mm: float = 4.0):
 def serve_virtual_gripper(obj: str | None = "tomato", seed: int = 0, realtime: bool = True, *,
                           gap_mm: float = 4.0, out: TextIO | None = None,
                           max_seconds: float | None = None,
-                          on_ready: Callable[[str], None] | None = None) -> int:
+                          on_ready: Callable[[str], None] | None = None,
+                          load_cell: bool = False) -> int:
     """Serve a virtual gripper on a new pty until SIGINT/SIGTERM (or max_seconds). Returns 0.
 
     obj: object kind between the fingers (None: empty); seed: its draw; realtime: pace the
     simulation to the wall clock (else run as fast as the CPU allows); out: where the path line
-    goes (stdout); on_ready: called with the path once it is printed (to say more)."""
+    goes (stdout); on_ready: called with the path once it is printed (to say more).
+    load_cell: a simulated load cell in the jaws instead of obj, its HX711 board served on a
+    second pty whose path is the second line of out (hil_sim.load_cell_pty)."""
     out = sys.stdout if out is None else out
-    rig = build_rig(obj, seed, gap_mm)
+    cell = None
+    if load_cell:
+        from hil_sim.load_cell_pty import LoadCellPty
+        from hil_sim.plant import LoadCellParams
+        from hil_sim.scenarios.grip_rig import PlantRig
+
+        rig = PlantRig(jaw_width_m=LoadCellParams().block_width_m + 2 * gap_mm * 1e-3,
+                       tactile=False)
+        cell = LoadCellPty(rig, seed)
+    else:
+        rig = build_rig(obj, seed, gap_mm)
     port = LinkPort(rig.fw)
     port.reset(attached=False)
     rig.start()
@@ -75,6 +88,8 @@ def serve_virtual_gripper(obj: str | None = "tomato", seed: int = 0, realtime: b
     try:
         path = os.ttyname(slave)
         print(path, file=out, flush=True)
+        if cell is not None:
+            print(cell.path, file=out, flush=True)
         if on_ready is not None:
             on_ready(path)
         _loop(rig, port, master, realtime, stop, max_seconds)
@@ -83,6 +98,8 @@ def serve_virtual_gripper(obj: str | None = "tomato", seed: int = 0, realtime: b
             signal.signal(sig, handler)
         os.close(master)
         os.close(slave)
+        if cell is not None:
+            cell.close()
     return 0
 
 
@@ -239,6 +256,10 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
                     help="seed of the object's draw (size, stiffness; default 0)")
     ap.add_argument("--gap-mm", type=float, default=4.0,
                     help="air between each finger and the object at start, mm (default 4)")
+    ap.add_argument("--load-cell", action="store_true",
+                    help="a simulated load cell (20 mm block) in the jaws instead of the "
+                         "object, its HX711 board on a second pty (printed second): for "
+                         "`tfg calib force --port P --gauge serial --gauge-port G`")
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -247,7 +268,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         print("hil_sim.virtual_gripper: error: --gap-mm must be in 0..30", file=sys.stderr)
         return 2
     obj = None if args.object == "none" else args.object
-    return serve_virtual_gripper(obj, args.seed, not args.no_realtime, gap_mm=args.gap_mm)
+    return serve_virtual_gripper(obj, args.seed, not args.no_realtime, gap_mm=args.gap_mm,
+                                 load_cell=args.load_cell)
 
 
 if __name__ == "__main__":

@@ -578,6 +578,27 @@ class Gripper:
         if self.info is not None:
             self.info = replace(self.info, calib_id=calib_id & 0xFFFFFFFF)
 
+    def calib_drive(self, pwm_left: int, pwm_right: int) -> None:
+        """Calibration only: raw PWM per finger (counts, closing positive, -300..300; the
+        firmware clamps to the 45 N PWM). Refused unless IDLE (or already calibrating) in
+        force mode. Send it again well within 1 s (the host watchdog) or the drive stops;
+        ``stop()`` ends it."""
+        pwm = (int(pwm_left), int(pwm_right))
+        if any(not -300 <= p <= 300 for p in pwm):
+            raise ValueError(f"calibration PWM is -300..300 counts per finger (got {pwm})")
+        self._command(msgs.CalibDrive(pwm))
+
+    def set_thermal_mode(self, mode: str | msgs.ThermalMode) -> None:
+        """Thermal compensation of the force map: "none", "sensor" or "model" (the boot
+        default). Not stored on the device."""
+        if isinstance(mode, str):
+            try:
+                mode = msgs.ThermalMode[mode.strip().upper()]
+            except KeyError:
+                names = ", ".join(m.name.lower() for m in msgs.ThermalMode)
+                raise ValueError(f"unknown thermal mode {mode!r} (one of: {names})") from None
+        self._command(msgs.SetThermalMode(int(mode)))
+
     # -- telemetry -----------------------------------------------------------------------------
     def poll(self, timeout_s: float = 0.0) -> None:
         """Read what arrived (waiting up to timeout_s); pings when the link has been quiet."""

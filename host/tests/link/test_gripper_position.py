@@ -3,10 +3,14 @@
 firmware in lockstep with the simulated servos (libtfg_fw, `make build`).
 
 Tolerances: arrival within 0.3 mm of the target (the firmware's arrive tolerance is 0.2 mm, plus
-the encoder's 13 um per count per finger). A move blocked by a 3 N/mm part with a 2 N ceiling
-(speed limited by the firmware to 2.5 mm/s per N of ceiling: 5 mm/s) presses at most 2.3 N at
-the impact (the fingers' momentum; 2.16 N measured) and holds at most 2.05 N once it has let go
-and pressed again from below (1.9 N measured)."""
+the encoder's 13 um per count per finger). A move blocked by a part presses at most the ceiling
+x 1.10 at the impact (the grasp's own overshoot target): the drive never exceeds the ceiling's
+PWM and the closing speed is limited to 3/4 of that PWM's terminal speed, so the motor's
+torque-speed slope damps the contact (firmware/core/force/pos_ctrl.h). Checked on a 3 N/mm part
+with a 2 N ceiling (generic XL430 friction) and, with the reference build's friction, on a 50 N/mm
+part at 2 N and 45 N and a 1 N/mm part at 0.5 N (the grid's corners; the whole grid is
+`python -m hil_sim.scenarios.position_moves --grid`). It holds at most 2.05 N once it has let go
+and pressed again from below."""
 
 from __future__ import annotations
 
@@ -18,7 +22,7 @@ from tfg.link.transport import LockstepTransport
 
 ARRIVE_TOL_MM = 0.3
 CEILING_N = 2.0
-PEAK_TOL_N = 0.3
+PEAK_RATIO_MAX = 1.10
 HOLD_TOL_N = 0.05
 
 
@@ -52,25 +56,55 @@ def test_move_to_40_then_20_mm_arrives_within_the_tolerance(rig):
         assert g.state().force_N < 0.5  # nothing between the fingers: no squeeze
 
 
-def test_move_onto_an_object_is_blocked_and_presses_at_most_the_ceiling(rig):
+def test_move_onto_an_object_is_blocked_and_presses_at_most_the_ceiling():
+    from hil_sim.lockstep import FirmwareNotBuilt
+    from hil_sim.plant.params import GripperParams
+    from hil_sim.scenarios.grip_rig import GripRig
+
+    try:
+        # The reference build's friction, which the datasheet calibration assumes: with the
+        # XL430 model's generic gear friction (1.2 N, not 0.45 N) it would hold ~1 N, not 2 N.
+        rig = GripRig(params=GripperParams().servo_params())
+    except FirmwareNotBuilt as exc:
+        pytest.fail(str(exc))
     peak = {"N": 0.0}
 
     def probe(r) -> None:
         peak["N"] = max(peak["N"], r.true_force_N())
 
     g = _gripper(rig, probe)
-    rig.spring_object(30000, 3000.0)  # 30 mm, 3 N/mm per side: a firm fruit
     g.set_mode("position")
-    g.move_to(10.0, speed_mm_s=10.0, ceiling_N=CEILING_N)
+    g.move_to(32.0, speed_mm_s=20.0)  # near the part first: a 2 N approach is slow
+    assert g.wait_move(10.0).arrived
+    rig.spring_object(30000, 3000.0)  # 30 mm, 3 N/mm per side: a firm fruit
+    g.move_to(10.0, speed_mm_s=10.0, ceiling_N=CEILING_N)  # limited to ~0.9 mm/s
     r = g.wait_move(20.0)
     assert not r.arrived
     assert 28.0 < r.width_mm < 30.5
     g.wait(1.0)  # let go, then press again from below
-    assert peak["N"] <= CEILING_N + PEAK_TOL_N
+    assert peak["N"] <= CEILING_N * PEAK_RATIO_MAX
     held = rig.mean_force_N(100)
     assert 0.5 * CEILING_N <= held <= CEILING_N + HOLD_TOL_N  # holds, not harder
     blocked = [e for e in g.events() if e.code == Err.GRASP_BLOCKED]
     assert not blocked  # wait_move took the one MOVE_DONE event, none left over
+
+
+@pytest.mark.parametrize(
+    ("k_N_per_mm", "ceiling_N"),
+    [(50.0, 2.0), (50.0, 45.0), (1.0, 0.5)],
+    ids=["stiff-2N", "stiff-45N", "soft-0.5N"],
+)
+def test_fastest_move_onto_a_part_peaks_within_ten_percent_of_the_ceiling(k_N_per_mm, ceiling_N):
+    from hil_sim.lockstep import FirmwareNotBuilt
+    from hil_sim.scenarios import position_moves
+
+    try:
+        b = position_moves.blocked(60.0, k_N_per_mm * 1000, ceiling_N, 25.0, True)
+    except FirmwareNotBuilt as exc:
+        pytest.fail(str(exc))
+    assert b["blocked"]
+    assert b["peak_N"] >= 0.5 * ceiling_N  # it did press
+    assert b["peak_N"] <= ceiling_N * PEAK_RATIO_MAX
 
 
 def test_move_to_is_refused_in_force_mode_and_grasp_in_position_mode(rig):

@@ -121,7 +121,7 @@ static int setup(void **state)
 static void test_closing_move_arrives_within_the_tolerance_and_holds(void **state)
 {
     (void)state;
-    assert_int_equal(pos_ctrl_move(&pc, 40000, 20000, 10000), TFG_OK);
+    assert_int_equal(pos_ctrl_move(&pc, 40000, 20000, 0), TFG_OK);
     assert_int_equal(pc.state, POS_MOVING);
     unsigned t = run(4000u, NULL);
     assert_int_equal(pc.state, POS_ARRIVED);
@@ -173,16 +173,16 @@ static void test_move_onto_an_object_reports_blocked_and_presses_at_most_the_cei
 {
     (void)state;
     pl.obj_um = 30000;
-    assert_int_equal(pos_ctrl_move(&pc, 10000, 5000, 2000), TFG_OK);
+    pl.travel_um[0] = pl.travel_um[1] = 31500; // jaw 32 mm: 2 mm before the object
+    assert_int_equal(pos_ctrl_move(&pc, 10000, 5000, 2000), TFG_ERR_LIMIT_SPEED);
     int32_t peak = 0;
     int32_t pwm[FORCE_N_FINGERS];
     unsigned touching = 0u;
     for (unsigned t = 0u; t < 12000u && pc.state == POS_MOVING; t++) {
         run(1u, pwm);
         touching = pl.force_mN > 0 ? touching + 1u : 0u;
-        // The tick of the impact still carries the back-EMF allowance of the speed before it
-        // (the feedback is one tick old); from the next one on the stall is seen.
-        if (touching > 1u) {
+        // From the tick of the impact on: no back-EMF allowance carries the speed into it.
+        if (touching > 0u) {
             peak = pl.force_mN > peak ? pl.force_mN : peak;
         }
     }
@@ -201,7 +201,8 @@ static void test_blocked_move_released_by_the_obstacle_arrives(void **state)
 {
     (void)state;
     pl.obj_um = 30000;
-    assert_int_equal(pos_ctrl_move(&pc, 20000, 7000, 3000), TFG_OK);
+    pl.travel_um[0] = pl.travel_um[1] = 31500; // jaw 32 mm
+    assert_int_equal(pos_ctrl_move(&pc, 20000, 7000, 3000), TFG_ERR_LIMIT_SPEED);
     run(9000u, NULL);
     assert_int_equal(pc.state, POS_BLOCKED);
     pl.obj_um = 0; // the object is taken away: the hold creeps on to the target
@@ -227,7 +228,8 @@ static void test_blocked_lets_go_before_pressing_again(void **state)
 {
     (void)state;
     pl.obj_um = 50000;
-    assert_int_equal(pos_ctrl_move(&pc, 20000, 5000, 2000), TFG_OK);
+    pl.travel_um[0] = pl.travel_um[1] = 21500; // jaw 52 mm
+    assert_int_equal(pos_ctrl_move(&pc, 20000, 5000, 2000), TFG_ERR_LIMIT_SPEED);
     int32_t pwm[FORCE_N_FINGERS];
     unsigned t = 0u;
     while (pc.state == POS_MOVING && t++ < 10000u) {
@@ -271,7 +273,8 @@ static void test_bad_arguments_are_refused_and_limits_clamped(void **state)
     assert_int_equal(pos_ctrl_move(&pc, 0, 0, 0), TFG_ERR_LIMIT_WIDTH);
     assert_int_equal(pc.target_um, pc.cfg.width_min_um);
     assert_int_equal(pos_ctrl_move(&pc, 30000, 99000, 0), TFG_ERR_LIMIT_SPEED);
-    assert_int_equal(pc.speed_um_s, pc.cfg.speed_max_um_s);
+    int32_t v45 = pos_ctrl_ceiling_speed_um_s(&pc);
+    assert_int_equal(pc.speed_um_s, v45 < pc.cfg.speed_max_um_s ? v45 : pc.cfg.speed_max_um_s);
     assert_int_equal(pos_ctrl_move(&pc, 30000, 0, 0), TFG_OK);
     assert_int_equal(pc.speed_um_s, pc.cfg.speed_default_um_s);
 }
@@ -335,7 +338,8 @@ static void test_a_cooler_winding_lowers_the_pressing_pwm(void **state)
     (void)state;
     pl.obj_um = 40000;
     pl.scale_q16 = 65536 * 9 / 10; // copper 25 K below the calibration: more current per PWM
-    assert_int_equal(pos_ctrl_move(&pc, 20000, 10000, 5000), TFG_OK);
+    pl.travel_um[0] = pl.travel_um[1] = 26500; // jaw 42 mm
+    assert_int_equal(pos_ctrl_move(&pc, 20000, 10000, 5000), TFG_ERR_LIMIT_SPEED);
     int32_t pwm[FORCE_N_FINGERS];
     run(5000u, pwm);
     assert_int_equal(pc.state, POS_BLOCKED);

@@ -35,17 +35,35 @@ def parse_reading(line: bytes | str, unit: str = "N") -> float:
 
 
 class ManualGauge:
-    """One prompt per step: the user reads the gauge and types the force in N."""
+    """One prompt per step: the user reads the gauge and types the force in N.
 
-    def __init__(self, stdin: TextIO | None = None, stdout: TextIO | None = None) -> None:
+    idle(s): called every ~0.2 s while a person at a terminal is typing (the link's drive
+    must be re-sent within its watchdog meanwhile); piped input is read straight away."""
+
+    def __init__(self, stdin: TextIO | None = None, stdout: TextIO | None = None,
+                 idle: Callable[[float], None] | None = None) -> None:
         self.stdin = stdin or sys.stdin
         self.stdout = stdout or sys.stdout
+        self.idle = idle
+
+    def _readline(self) -> str:
+        import os
+        import select
+
+        try:
+            fd = self.stdin.fileno()
+            typed = os.isatty(fd)
+        except (AttributeError, OSError, ValueError):
+            typed = False
+        while self.idle is not None and typed and not select.select([fd], [], [], 0)[0]:
+            self.idle(0.2)
+        return self.stdin.readline()
 
     def read(self, pwm_counts: int) -> float:
         while True:
             self.stdout.write(f"PWM {pwm_counts} counts held: gauge reading in N? ")
             self.stdout.flush()
-            line = self.stdin.readline()
+            line = self._readline()
             if not line:
                 raise RuntimeError(f"no gauge reading entered for PWM {pwm_counts} (end of input)")
             try:

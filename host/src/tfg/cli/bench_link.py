@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """``tfg bench link``: what the link framing carries on full-speed USB (tfg.link.usb_model),
 the protocol overhead per frame, the host's own framing speed, and the firmware producing 1 kHz
-state telemetry in lockstep. Results go into host/LINK_RESULTS.md with the machine."""
+state telemetry in lockstep. Results go into firmware/link/LINK_RESULTS.md with the machine."""
 
 from __future__ import annotations
 

@@ -44,8 +44,19 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                                     "the friction floor, save calib/<unit>.json, push it to "
                                     "the device, read it back, plot it.")
     f.add_argument("--sim", action="store_true",
-                   help="the simulated gripper with a simulated load cell (required for now: "
-                        "the real gripper needs the host link)")
+                   help="the simulated gripper with a simulated load cell, in this process")
+    f.add_argument("--port", metavar="PORT",
+                   help="a gripper on this port, driven over the host link (or a virtual one: "
+                        "`tfg sim gripper --load-cell`); with --gauge serial or manual")
+    f.add_argument("--push", action="store_true",
+                   help="with --port: store the result on the gripper and read it back "
+                        "(--sim always does)")
+    f.add_argument("--hold-ms", type=_hold_ms, default=200, metavar="MS",
+                   help="with --port: least hold of each step before the gauge is read "
+                        "(default 200)")
+    f.add_argument("--gauge-width-mm", type=float, default=20.0, metavar="MM",
+                   help="with --port: width of the gauge between the fingers; the jaw closes "
+                        "fast to 3 mm outside it, then slowly (default 20)")
     f.add_argument("--unit", required=True, type=unit_name, help="unit name (file name, id)")
     f.add_argument("--out", metavar="JSON", help="output file (default calib/<unit>.json)")
     f.add_argument("--plot", metavar="PNG", help="also draw the PWM-force figure here")
@@ -78,11 +89,24 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                                     "mode (none, sensor, model); print each mode's drift, "
                                     "draw force against time.")
     t.add_argument("--sim", action="store_true", default=True,
-                   help="the simulated unit (the default, and the only one for now)")
+                   help="the simulated unit (the default without --port)")
     t.add_argument("--port", metavar="PORT",
-                   help="a real gripper (needs the host link and a load cell: not yet)")
+                   help="a gripper on this port, over the host link, with a gauge between the "
+                        "fingers (--gauge serial --gauge-port G, or manual)")
+    t.add_argument("--gauge", choices=("serial", "manual"), default=None,
+                   help="with --port: the reference read during the hold")
+    t.add_argument("--gauge-port", metavar="PORT", help="serial port of the gauge board")
+    t.add_argument("--gauge-baud", type=int, default=115200, metavar="BPS",
+                   help="gauge board baud rate (default 115200)")
+    t.add_argument("--gauge-unit", choices=("N", "g"), default="N",
+                   help="what the board's lines count: newtons (default) or grams-force")
+    t.add_argument("--sample-s", type=float, default=10.0, metavar="S",
+                   help="with --port: read the gauge every S seconds (default 10)")
+    t.add_argument("--cool-minutes", type=float, default=20.0, metavar="MIN",
+                   help="with --port: cool down this long between modes (default 20)")
     t.add_argument("--minutes", type=_positive_minutes, default=20.0,
-                   help="hold length, simulated minutes (default 20, the paper's)")
+                   help="hold length per mode, minutes (simulated ones without --port; "
+                        "default 20, the paper's)")
     t.add_argument("--period-us", type=int, default=100_000, choices=(1000, 10_000, 100_000),
                    help="bus cycle during the hold (default 100000: nothing moves in a hold, "
                         "and 10 ms gives the same drift at the end to ~0.05 %%)")
@@ -95,6 +119,16 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="force against time (default out/thermal_drift.png)")
     t.add_argument("--json", action="store_true", help="print the figures as JSON")
     t.set_defaults(run=_run_thermal)
+
+
+def _hold_ms(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = -1
+    if not 20 <= value <= 10000:
+        raise argparse.ArgumentTypeError(f"hold must be 20..10000 ms (got {text!r})")
+    return value
 
 
 def _positive_minutes(text: str) -> float:
@@ -116,12 +150,18 @@ def _modes(text: str) -> tuple[str, ...]:
 
 
 def _gauge_checks(args: argparse.Namespace) -> None:
+    if args.sim and args.port:
+        raise ValueError("--sim and --port exclude each other: the simulated rig in this "
+                         "process, or a gripper on a port")
+    if args.port and args.gauge == "sim":
+        raise ValueError("a gripper on a port needs a real reference: --gauge serial "
+                         "--gauge-port G (a load-cell board) or --gauge manual")
     if args.gauge != "serial" and args.gauge_port:
         raise ValueError("--gauge-port is for --gauge serial")
     if args.gauge == "serial" and args.sim and args.gauge_port:
         raise ValueError("with --sim the serial gauge is the simulated HX711 board on a "
                          "pseudo-terminal: drop --gauge-port (a board on a real port measures "
-                         "a real jaw, which needs the host link)")
+                         "the gripper on --port)")
     if args.gauge == "serial" and not args.sim and not args.gauge_port:
         raise ValueError("--gauge serial needs --gauge-port PORT (the load-cell board's "
                          "serial port, e.g. /dev/ttyUSB1)")
@@ -133,8 +173,13 @@ def _run_force(args: argparse.Namespace) -> int:
     from tfg.calib.procedure import DEFAULT_PWMS, run_sim
 
     _gauge_checks(args)
+    if args.port:
+        from tfg.cli import calib_force_link
+
+        return calib_force_link.run(args)
     if not args.sim:
-        raise ValueError("only --sim is available: driving a real gripper needs the host link")
+        raise ValueError("say where the gripper is: --port PORT (over the host link) or --sim "
+                         "(the simulated rig)")
     gauge = "manual" if args.gauge == "interactive" else args.gauge
     manual = ManualGauge() if gauge == "manual" else None
     res = run_sim(args.unit, args.pwm or DEFAULT_PWMS, gauge=gauge, manual=manual,
@@ -195,9 +240,9 @@ def _run_thermal(args: argparse.Namespace) -> int:
     from tfg.calib.thermal import plot_thermal, report_lines, run_sim
 
     if args.port:
-        raise ValueError("the drift test of a real gripper needs the host link to hold the "
-                         "PWM and a load cell in the jaw to read it: not available yet; run "
-                         "it on the simulated unit (--sim, the default)")
+        from tfg.cli import calib_thermal_link
+
+        return calib_thermal_link.run(args)
     results = run_sim(args.minutes, args.period_us, args.rig, args.modes)
     title = (f"thermal drift at 20 % PWM, {args.minutes:g} min, 25 degC ambient "
              f"(simulated, {args.rig} rig)")

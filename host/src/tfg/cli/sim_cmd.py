@@ -77,6 +77,9 @@ def _add_gripper(sim_sub: argparse._SubParsersAction) -> None:
                       help="seed of the object's draw (size, stiffness; default 0)")
     grip.add_argument("--gap-mm", type=float, default=4.0,
                       help="air between each finger and the object at start, mm (default 4)")
+    grip.add_argument("--load-cell", action="store_true",
+                      help="a simulated load cell (20 mm block) in the jaws instead of the "
+                           "object, its HX711 board on a second pty (printed second)")
     grip.set_defaults(run=_run_gripper)
 
 
@@ -89,9 +92,14 @@ def _run_gripper(args: argparse.Namespace) -> int:
     def hint(path: str) -> None:
         print(f"virtual gripper ready: connect with `tfg info --port {path}` "
               "(then `tfg grip --port PATH --force 2`); Ctrl-C stops", flush=True)
+        if args.load_cell:
+            print("load cell in the jaws: its HX711 board is on the second path above "
+                  "(`tfg calib force --port PATH --gauge serial --gauge-port BOARD "
+                  "--unit NAME`)", flush=True)
 
     obj = None if args.object == "none" else args.object
-    return serve_virtual_gripper(obj, args.seed, gap_mm=args.gap_mm, on_ready=hint)
+    return serve_virtual_gripper(obj, args.seed, gap_mm=args.gap_mm, on_ready=hint,
+                                 load_cell=args.load_cell)
 
 
 def _run_servos(args: argparse.Namespace) -> int:

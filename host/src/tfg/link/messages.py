@@ -19,9 +19,9 @@ from tfg.link.codec import F, LinkError, Message, MsgClass, MsgSpec
 
 PROTO_VERSION = 1
 """Protocol version in every frame header and in the handshake."""
-SCHEMA_HASH = 0xA07B47D1
+SCHEMA_HASH = 0x4D6ADFCE
 """First 4 bytes (little-endian) of SCHEMA_SHA256: the handshake compares it."""
-SCHEMA_SHA256 = "d1477ba0513644a1f8515e043575ded4a353f9959d3472a2d555fd7418ea5f9f"
+SCHEMA_SHA256 = "cedf6a4d5b002ae420047d8e8df6c63a107b487fbcb9f089fa79a943e38569de"
 """SHA-256 of the canonical JSON of the schema's wire content (not its doc strings)."""
 MAX_PAYLOAD = 320
 """Longest payload of any frame (bytes)."""
@@ -255,6 +255,17 @@ class EventKind(IntEnum):
     """a position move (move_to) ended; code = OK (arrived) or GRASP_BLOCKED (stopped short,
     pressing at most its ceiling); value = width_um
     """
+
+
+class ThermalMode(IntEnum):
+    """Thermal compensation of the force map (set_thermal_mode)."""
+
+    NONE = 0
+    """the calibration temperature throughout (no compensation)"""
+    SENSOR = 1
+    """the servo housing sensor taken as the winding temperature"""
+    MODEL = 2
+    """the two-node winding model, corrected by the sensor (default)"""
 
 
 class Fault(IntFlag):
@@ -657,6 +668,44 @@ class ClearFaults(Message):
 
 
 @dataclass
+class CalibDrive(Message):
+    """Calibration only (`tfg calib force`): raw PWM per finger, refused unless the grasp is IDLE
+    (or already calibrating) in force mode and the grip is ready; clamped to the 45 N PWM; stops
+    (back to IDLE) when the host falls silent for the host watchdog (1 s; any frame counts, so a
+    host re-sends it at least that often). pwm 0,0 holds the fingers unpowered in the calibration
+    drive; `stop` ends it. magic guards against stray frames. (command, to device, ID 0x13)
+
+    pwm (count, -300..300, 2 values): PWM per finger (left, right), closing positive
+    magic (1128352836..1128352836): must be 0x43414C44
+    """
+
+    SPEC: ClassVar[MsgSpec] = MsgSpec(
+        0x13, "calib_drive", MsgClass.COMMAND, (
+            F("pwm", "i16", count=2, lo=-300, hi=300, unit="count"),
+            F("magic", "u32", lo=1128352836, hi=1128352836),
+        ), max_len=8, reply_id=0x40, extensible=False)
+
+    pwm: tuple[int, ...] = (0, 0)
+    magic: int = 0x43414C44
+
+
+@dataclass
+class SetThermalMode(Message):
+    """How the force map is corrected for the winding temperature (the drift test of `tfg calib
+    thermal` compares them). Not stored: every boot starts with MODEL. (command, to device, ID 0x14)
+
+    thermal_mode: compensation to use
+    """
+
+    SPEC: ClassVar[MsgSpec] = MsgSpec(
+        0x14, "set_thermal_mode", MsgClass.COMMAND, (
+            F("thermal_mode", "u8", enum=ThermalMode),
+        ), max_len=1, reply_id=0x40, extensible=False)
+
+    thermal_mode: ThermalMode = ThermalMode.NONE
+
+
+@dataclass
 class Ack(Message):
     """Answer to a command: err = OK (done or started) or why it was refused. (reply, to host, ID
     0x40)
@@ -993,6 +1042,8 @@ MESSAGES: dict[int, type[Message]] = {
     TactileRequest.SPEC.id: TactileRequest,
     Ping.SPEC.id: Ping,
     ClearFaults.SPEC.id: ClearFaults,
+    CalibDrive.SPEC.id: CalibDrive,
+    SetThermalMode.SPEC.id: SetThermalMode,
     Ack.SPEC.id: Ack,
     HelloReply.SPEC.id: HelloReply,
     CalibChunk.SPEC.id: CalibChunk,
@@ -1019,6 +1070,7 @@ __all__ = [
     "CHUNK_BYTES",
     "CalibChunk",
     "CalibCommit",
+    "CalibDrive",
     "CalibGet",
     "CalibPut",
     "Capability",
@@ -1049,6 +1101,7 @@ __all__ = [
     "SCHEMA_SHA256",
     "SetForce",
     "SetMode",
+    "SetThermalMode",
     "State",
     "Stop",
     "StopMode",
@@ -1056,6 +1109,7 @@ __all__ = [
     "TactileChunk",
     "TactileRequest",
     "TelemetryConfig",
+    "ThermalMode",
     "VisualTokens",
     "decode_payload",
 ]
