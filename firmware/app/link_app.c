@@ -224,6 +224,9 @@ static tfg_err_t op_calib_put(uint32_t now_us, const uint8_t *rec, uint16_t n, u
 // is the grip's and turns adaptation off. The server has checked the grip is IDLE.
 static tfg_err_t op_set_mode(uint32_t now_us, uint8_t mode)
 {
+    if (mode == LINK_MODE_TELEOP_LEADER || mode == LINK_MODE_TELEOP_FOLLOWER) {
+        return TFG_ERR_LINK_UNSUPPORTED; // reserved: the finger-ring teleoperation is not built yet
+    }
     if (mode != LINK_MODE_ADAPTIVE) {
         tfg_err_t rc = grip_app_set_mode(now_us, mode);
         if (rc == TFG_OK) {

@@ -101,8 +101,8 @@ bool link_grasp_state_valid(uint32_t v);
 typedef enum {
     LINK_MODE_FORCE = 0, ///< grasp force control (open/grasp/set_force)
     LINK_MODE_POSITION = 1, ///< width control (move_to), force limited by the ceiling
-    LINK_MODE_TELEOP_LEADER = 2, ///< this unit is the finger-ring leader: reports width, applies feedback force
-    LINK_MODE_TELEOP_FOLLOWER = 3, ///< this unit follows a leader's width over the link
+    LINK_MODE_TELEOP_LEADER = 2, ///< this unit is the finger-ring leader: reports width, applies feedback force (reserved: refused as LINK_UNSUPPORTED until teleoperation is built)
+    LINK_MODE_TELEOP_FOLLOWER = 3, ///< this unit follows a leader's width over the link (reserved: refused as LINK_UNSUPPORTED until teleoperation is built)
     LINK_MODE_ADAPTIVE = 4, ///< force control as FORCE, and while holding the on-board force network (RETAF) sets the target from tactile + visual_tokens; refused (NN_* / LINK_UNSUPPORTED) without a working network
 } link_mode_t;
 #define LINK_MODE_COUNT 5u ///< values defined (count)

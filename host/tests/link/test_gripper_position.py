@@ -26,18 +26,6 @@ PEAK_RATIO_MAX = 1.10
 HOLD_TOL_N = 0.05
 
 
-@pytest.fixture
-def rig():
-    from hil_sim.lockstep import FirmwareNotBuilt
-
-    try:
-        from hil_sim.scenarios.grip_rig import GripRig
-
-        return GripRig()
-    except FirmwareNotBuilt as exc:
-        pytest.fail(str(exc))
-
-
 def _gripper(rig, on_advance=None) -> Gripper:
     g = Gripper(LockstepTransport(rig, on_advance=on_advance))
     g.connect()
@@ -132,25 +120,20 @@ def test_back_to_force_mode_ends_the_move(rig):
     g.grasp(2.0)  # force commands work again
 
 
+@pytest.mark.parametrize("mode", ["teleop_leader", "teleop_follower"])
+def test_teleop_modes_are_refused_as_not_offered_and_the_mode_is_kept(rig, mode):
+    g = _gripper(rig)
+    with pytest.raises(CommandRefused) as exc:
+        g.set_mode(mode)
+    assert exc.value.err == Err.LINK_UNSUPPORTED
+    g.set_mode("position")  # the refusal changed nothing: other modes still switch
+    g.set_mode("force")
+
+
 def test_unknown_mode_name_is_one_clear_line(rig):
     g = _gripper(rig)
     with pytest.raises(ValueError, match="unknown mode 'speed'"):
         g.set_mode("speed")
-
-
-@pytest.fixture
-def vg(tmp_path):
-    from hil_sim.lockstep import FirmwareNotBuilt
-
-    try:
-        from hil_sim.virtual_gripper import PtyGripper
-
-        v = PtyGripper(link=str(tmp_path / "gripper0"))
-    except FirmwareNotBuilt as exc:
-        pytest.fail(str(exc))
-    v.plug()
-    yield v
-    v.unplug()
 
 
 def test_tfg_move_cli_reports_arrival_and_json(vg, capsys):

@@ -214,9 +214,13 @@ class Mode(IntEnum):
     POSITION = 1
     """width control (move_to), force limited by the ceiling"""
     TELEOP_LEADER = 2
-    """this unit is the finger-ring leader: reports width, applies feedback force"""
+    """this unit is the finger-ring leader: reports width, applies feedback force (reserved: refused
+    as LINK_UNSUPPORTED until teleoperation is built)
+    """
     TELEOP_FOLLOWER = 3
-    """this unit follows a leader's width over the link"""
+    """this unit follows a leader's width over the link (reserved: refused as LINK_UNSUPPORTED until
+    teleoperation is built)
+    """
     ADAPTIVE = 4
     """force control as FORCE, and while holding the on-board force network (RETAF) sets the target
     from tactile + visual_tokens; refused (NN_* / LINK_UNSUPPORTED) without a working network
