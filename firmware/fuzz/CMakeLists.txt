@@ -50,7 +50,8 @@ set_tests_properties(fuzz_link_frame_smoke PROPERTIES FIXTURES_REQUIRED fuzz_lin
 
 # Link server command handling (firmware/app/link_srv*.c) against a checking fake grip.
 target_compile_options(tfg_app PRIVATE -fsanitize=fuzzer-no-link)
-add_executable(fuzz_link_srv fuzz_link_srv.c)
+add_executable(fuzz_link_srv fuzz_link_srv.c ${PROJECT_SOURCE_DIR}/tests/app/link_srv_fakes.c)
+target_include_directories(fuzz_link_srv PRIVATE ${PROJECT_SOURCE_DIR}/tests/app)
 target_compile_options(fuzz_link_srv PRIVATE -fsanitize=fuzzer)
 target_link_options(fuzz_link_srv PRIVATE -fsanitize=fuzzer)
 target_link_libraries(fuzz_link_srv PRIVATE tfg_app tfg_core)

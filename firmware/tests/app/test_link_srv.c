@@ -12,189 +12,9 @@
 #include "link/link_codec.h"
 #include "link/link_crc32.h"
 #include "link_srv.h"
+#include "link_srv_fakes.h"
 
-// -- fake grip --------------------------------------------------------------------------------
-static int n_grasp, n_set_force, n_release, n_stop, n_alive;
-static int32_t last_force, last_ceiling, last_speed, last_hint;
-static uint8_t grip_state;
-static int32_t grip_ceiling;
-static tfg_err_t grip_rc;
-static int events_left;
-
-static tfg_err_t f_grasp(uint32_t t, int32_t f, int32_t c, int32_t v, int32_t w)
-{
-    (void)t;
-    n_grasp++;
-    last_force = f;
-    last_ceiling = c;
-    last_speed = v;
-    last_hint = w;
-    return grip_rc;
-}
-
-static tfg_err_t f_set_force(uint32_t t, int32_t f)
-{
-    (void)t;
-    n_set_force++;
-    last_force = f;
-    return grip_rc;
-}
-
-static tfg_err_t f_release(uint32_t t, int32_t w, int32_t v)
-{
-    (void)t;
-    (void)w;
-    (void)v;
-    n_release++;
-    return grip_rc;
-}
-
-static tfg_err_t f_stop(uint32_t t, uint8_t mode)
-{
-    (void)t;
-    (void)mode;
-    n_stop++;
-    return grip_rc;
-}
-
-static void f_alive(uint32_t t)
-{
-    (void)t;
-    n_alive++;
-}
-
-static uint8_t f_state(void)
-{
-    return grip_state;
-}
-
-static void f_sample(link_state_t *out)
-{
-    out->grasp_state = grip_state;
-    out->ceiling_mN = grip_ceiling;
-    out->est_force_mN = 1234;
-}
-
-static bool f_pop_event(link_event_t *out)
-{
-    if (events_left <= 0) {
-        return false;
-    }
-    events_left--;
-    memset(out, 0, sizeof(*out));
-    out->kind = LINK_EVENT_KIND_GRASP_STATE;
-    return true;
-}
-
-static void f_identify(link_hello_reply_t *out)
-{
-    out->fw_version_major = 7;
-    out->calib_id = 99;
-}
-
-// Position mode, calibration store, restart and faults of the fake.
-static uint8_t grip_mode;
-static uint32_t grip_faults;
-static int n_move, n_calib_put, n_reboot, n_boot;
-static int32_t last_width, last_move_ceiling;
-static uint8_t calib_store[LINK_SRV_CALIB_MAX_BYTES];
-static uint16_t calib_len;
-static uint32_t calib_stored_id;
-static tfg_err_t calib_rc;
-
-static tfg_err_t f_move_to(uint32_t t, int32_t w, int32_t v, int32_t c)
-{
-    (void)t;
-    (void)v;
-    n_move++;
-    last_width = w;
-    last_move_ceiling = c;
-    return TFG_OK;
-}
-
-static uint16_t f_calib_get(uint8_t *out, uint32_t *id)
-{
-    memcpy(out, calib_store, calib_len);
-    *id = calib_stored_id;
-    return calib_len;
-}
-
-static tfg_err_t f_calib_put(uint32_t t, const uint8_t *rec, uint16_t n, uint32_t id)
-{
-    (void)t;
-    n_calib_put++;
-    if (calib_rc != TFG_OK) {
-        return calib_rc;
-    }
-    memcpy(calib_store, rec, n);
-    calib_len = n;
-    calib_stored_id = id;
-    return TFG_OK;
-}
-
-static tfg_err_t f_reboot(uint32_t t, bool boot)
-{
-    (void)t;
-    n_reboot += !boot;
-    n_boot += boot;
-    return TFG_OK;
-}
-
-// Calibration drive and thermal mode of the fake.
-static int n_calib_drive;
-static int16_t last_pwm[2];
-static int16_t last_thermal_mode = -1;
-static tfg_err_t f_calib_drive(uint32_t t, const int16_t pwm[2])
-{
-    (void)t;
-    n_calib_drive++;
-    last_pwm[0] = pwm[0];
-    last_pwm[1] = pwm[1];
-    return pwm[0] > 232 ? TFG_ERR_LIMIT_PWM : TFG_OK; // a clamp: driven, and said so
-}
-static tfg_err_t f_set_thermal_mode(uint32_t t, uint8_t mode)
-{
-    (void)t;
-    last_thermal_mode = mode;
-    return TFG_OK;
-}
-
-static void f_sample_full(link_state_t *out)
-{
-    f_sample(out);
-    out->mode = grip_mode;
-    out->fault_flags = grip_faults;
-}
-
-static const link_srv_ops_t ops = {
-    .grasp = f_grasp,
-    .set_force = f_set_force,
-    .release = f_release,
-    .stop = f_stop,
-    .host_alive = f_alive,
-    .grasp_state = f_state,
-    .sample = f_sample_full,
-    .pop_event = f_pop_event,
-    .identify = f_identify,
-    .move_to = f_move_to,
-    .calib_get = f_calib_get,
-    .calib_put = f_calib_put,
-    .reboot = f_reboot,
-    .calib_drive = f_calib_drive,
-    .set_thermal_mode = f_set_thermal_mode,
-};
-
-// A grip with only the basics: the newer commands are refused, never crash.
-static const link_srv_ops_t basic_ops = {
-    .grasp = f_grasp,
-    .set_force = f_set_force,
-    .release = f_release,
-    .stop = f_stop,
-    .grasp_state = f_state,
-    .sample = f_sample,
-};
-
-// -- host side ---------------------------------------------------------------------------------
+// -- host side (the fake grip is lsf, link_srv_fakes.c) ---------------------------------------
 static link_srv_t srv;
 static uint16_t host_seq;
 
@@ -213,28 +33,17 @@ static link_decoder_t host_dec;
 static int setup(void **state)
 {
     (void)state;
-    n_grasp = n_set_force = n_release = n_stop = n_alive = 0;
-    grip_state = LINK_GRASP_STATE_IDLE;
-    grip_ceiling = 45000;
-    grip_rc = TFG_OK;
-    events_left = 0;
-    grip_mode = LINK_MODE_FORCE;
-    grip_faults = 0u;
-    n_move = n_calib_put = n_reboot = n_boot = 0;
-    calib_len = 0u;
-    calib_stored_id = 0u;
-    calib_rc = TFG_OK;
+    lsf_reset();
     host_seq = 0;
     n_got = 0;
-    link_srv_init(&srv, &ops);
+    link_srv_init(&srv, &lsf_ops);
     link_decoder_init(&host_dec, LINK_DIR_TO_HOST);
     return 0;
 }
 
 static size_t frame_raw(uint8_t id, uint16_t seq, const uint8_t *payload, size_t n, uint8_t *out)
 {
-    link_hdr_t h = {LINK_PROTO_VERSION, id, seq == 0u ? LINK_FLAG_SYNC : 0u, seq, 0u};
-    size_t len = link_frame_encode(&h, payload, n, out, LINK_FRAME_MAX_WIRE);
+    size_t len = lsf_frame(id, seq, seq == 0u ? LINK_FLAG_SYNC : 0u, 0u, payload, n, out);
     assert_true(len > 0u);
     return len;
 }
@@ -242,35 +51,26 @@ static size_t frame_raw(uint8_t id, uint16_t seq, const uint8_t *payload, size_t
 // Send message m as the next host frame; returns its sequence number.
 static uint16_t send_msg(const link_msg_t *m)
 {
-    uint8_t payload[LINK_MAX_PAYLOAD];
-    uint8_t wire[LINK_FRAME_MAX_WIRE];
-    size_t n = 0u;
-    assert_int_equal(link_msg_encode(m, payload, sizeof(payload), &n), TFG_OK);
     uint16_t seq = host_seq++;
-    size_t len = frame_raw(m->id, seq, payload, n, wire);
-    assert_int_equal(link_srv_rx(&srv, wire, len, 1000u), len);
+    assert_true(lsf_send_msg(&srv, m, seq, 1000u));
     return seq;
+}
+
+static void keep_frame(const link_frame_t *f, void *ctx)
+{
+    (void)ctx;
+    assert_true(n_got < MAX_GOT);
+    got[n_got].id = f->hdr.msg_id;
+    got[n_got].seq = f->hdr.seq;
+    got[n_got].n = f->n_payload;
+    memcpy(got[n_got].payload, f->payload, f->n_payload);
+    n_got++;
 }
 
 // Pull everything queued and decode it into got[].
 static void drain(void)
 {
-    uint8_t buf[64];
-    size_t n;
-    while ((n = link_srv_pull(&srv, buf, sizeof(buf))) > 0u) {
-        for (size_t i = 0u; i < n; i++) {
-            link_frame_t f;
-            tfg_err_t err;
-            if (link_decoder_push(&host_dec, buf[i], &f, &err) == LINK_DEC_FRAME) {
-                assert_true(n_got < MAX_GOT);
-                got[n_got].id = f.hdr.msg_id;
-                got[n_got].seq = f.hdr.seq;
-                got[n_got].n = f.n_payload;
-                memcpy(got[n_got].payload, f.payload, f.n_payload);
-                n_got++;
-            }
-        }
-    }
+    (void)lsf_drain(&srv, &host_dec, 64u, keep_frame, NULL);
 }
 
 static link_ack_t last_ack(void)
@@ -338,12 +138,12 @@ static void test_grasp_reaches_the_grip_with_units_converted(void **state)
     assert_int_equal(a.err, TFG_OK);
     assert_int_equal(a.cmd_id, LINK_MSG_GRASP);
     assert_int_equal(a.cmd_seq, seq);
-    assert_int_equal(n_grasp, 1);
-    assert_int_equal(last_force, 5000);
-    assert_int_equal(last_ceiling, 10000);
-    assert_int_equal(last_speed, 20000); // mm/s on the wire, um/s in the grip
-    assert_int_equal(last_hint, 30000);
-    assert_true(n_alive >= 1);
+    assert_int_equal(lsf.n_grasp, 1);
+    assert_int_equal(lsf.last_force, 5000);
+    assert_int_equal(lsf.last_ceiling, 10000);
+    assert_int_equal(lsf.last_speed, 20000); // mm/s on the wire, um/s in the grip
+    assert_int_equal(lsf.last_hint, 30000);
+    assert_true(lsf.n_alive >= 1);
 }
 
 static void test_grasp_above_its_ceiling_is_refused_and_not_obeyed(void **state)
@@ -354,7 +154,7 @@ static void test_grasp_above_its_ceiling_is_refused_and_not_obeyed(void **state)
     link_ack_t a = last_ack();
     assert_int_equal(a.err, TFG_ERR_LIMIT_FORCE);
     assert_int_equal(a.detail, 10000);
-    assert_int_equal(n_grasp, 0);
+    assert_int_equal(lsf.n_grasp, 0);
 }
 
 static void test_grasp_ceiling_above_hard_ceiling_is_refused(void **state)
@@ -363,7 +163,7 @@ static void test_grasp_ceiling_above_hard_ceiling_is_refused(void **state)
     link_msg_t m = grasp_msg(5000, 60000);
     send_msg(&m);
     assert_int_equal(last_ack().err, TFG_ERR_LIMIT_FORCE);
-    assert_int_equal(n_grasp, 0);
+    assert_int_equal(lsf.n_grasp, 0);
 }
 
 static void test_grasp_below_force_floor_is_refused(void **state)
@@ -372,7 +172,7 @@ static void test_grasp_below_force_floor_is_refused(void **state)
     link_msg_t m = grasp_msg(100, 0);
     send_msg(&m);
     assert_int_equal(last_ack().err, TFG_ERR_LIMIT_FORCE_FLOOR);
-    assert_int_equal(n_grasp, 0);
+    assert_int_equal(lsf.n_grasp, 0);
 }
 
 static void test_field_outside_schema_range_is_nacked_not_executed(void **state)
@@ -385,31 +185,31 @@ static void test_field_outside_schema_range_is_nacked_not_executed(void **state)
     size_t len = frame_raw(LINK_MSG_GRASP, 0u, p, sizeof(p), wire);
     assert_int_equal(link_srv_rx(&srv, wire, len, 0u), len);
     assert_int_equal(last_ack().err, TFG_ERR_LINK_FIELD_RANGE);
-    assert_int_equal(n_grasp, 0);
+    assert_int_equal(lsf.n_grasp, 0);
 }
 
 static void test_set_force_above_present_ceiling_is_refused(void **state)
 {
     (void)state;
-    grip_state = LINK_GRASP_STATE_HOLDING;
-    grip_ceiling = 8000;
+    lsf.state = LINK_GRASP_STATE_HOLDING;
+    lsf.ceiling_mN = 8000;
     link_msg_t m = {.id = LINK_MSG_SET_FORCE};
     m.u.set_force.force_mN = 9000;
     send_msg(&m);
     link_ack_t a = last_ack();
     assert_int_equal(a.err, TFG_ERR_LIMIT_FORCE);
     assert_int_equal(a.detail, 8000);
-    assert_int_equal(n_set_force, 0);
+    assert_int_equal(lsf.n_set_force, 0);
     m.u.set_force.force_mN = 7000;
     send_msg(&m);
     assert_int_equal(last_ack().err, TFG_OK);
-    assert_int_equal(n_set_force, 1);
+    assert_int_equal(lsf.n_set_force, 1);
 }
 
 static void test_grip_refusal_travels_in_the_ack(void **state)
 {
     (void)state;
-    grip_rc = TFG_ERR_GRASP_NOT_READY;
+    lsf.rc = TFG_ERR_GRASP_NOT_READY;
     link_msg_t m = grasp_msg(5000, 0);
     send_msg(&m);
     assert_int_equal(last_ack().err, TFG_ERR_GRASP_NOT_READY);
@@ -430,7 +230,7 @@ static void test_duplicate_command_gets_the_same_ack_and_runs_once(void **state)
     assert_int_equal(link_srv_rx(&srv, wire, len, 0u), len);
     assert_int_equal(link_srv_rx(&srv, wire, len, 0u), len); // retransmission of seq 1
     drain();
-    assert_int_equal(n_grasp, 2);
+    assert_int_equal(lsf.n_grasp, 2);
     assert_int_equal(count_id(LINK_MSG_ACK), 3);
     assert_memory_equal(got[1].payload, got[2].payload, LINK_ACK_LEN);
     assert_int_equal(srv.st.dup, 1);
@@ -462,7 +262,7 @@ static void test_a_command_resent_after_a_hello_gets_its_first_answer_and_runs_o
     assert_int_equal(link_srv_rx(&srv, hw, hlen, 0u), hlen); // a repeated hello: answered again
     assert_int_equal(link_srv_rx(&srv, wire, len, 0u), len); // the grasp, re-sent
     drain();
-    assert_int_equal(n_grasp, 1);
+    assert_int_equal(lsf.n_grasp, 1);
     assert_int_equal(count_id(LINK_MSG_HELLO_REPLY), 3);
     assert_int_equal(count_id(LINK_MSG_ACK), 2);
     assert_int_equal(got[1].id, LINK_MSG_ACK);
@@ -487,7 +287,7 @@ static void test_ping_is_answered_with_its_nonce(void **state)
 static void test_commands_a_grip_does_not_offer_are_refused_as_unsupported(void **state)
 {
     (void)state;
-    link_srv_init(&srv, &basic_ops);
+    link_srv_init(&srv, &lsf_basic_ops);
     link_msg_t m = {.id = LINK_MSG_REBOOT};
     m.u.reboot.magic = 0x52424F54u;
     send_msg(&m);
@@ -511,7 +311,7 @@ static void test_set_mode_refused_outside_idle_and_for_other_modes(void **state)
     m.u.set_mode.mode = LINK_MODE_POSITION;
     send_msg(&m);
     assert_int_equal(last_ack().err, TFG_ERR_GRASP_ARG);
-    grip_state = LINK_GRASP_STATE_HOLDING;
+    lsf.state = LINK_GRASP_STATE_HOLDING;
     m.u.set_mode.mode = LINK_MODE_FORCE;
     send_msg(&m);
     assert_int_equal(last_ack().err, TFG_ERR_GRASP_STATE);
@@ -595,7 +395,7 @@ static void test_reading_stops_while_the_reply_queue_is_full(void **state)
 static void test_events_leave_a_slot_for_replies(void **state)
 {
     (void)state;
-    events_left = 20;
+    lsf.events_left = 20;
     link_srv_poll(&srv, 0u, 0u);
     assert_int_equal(link_txq_room(&srv.txq, LINK_CLASS_REPLY), 1u);
     link_msg_t p = {.id = LINK_MSG_PING};
@@ -614,26 +414,26 @@ static void test_move_to_is_refused_outside_position_mode_with_the_mode(void **s
     link_ack_t a = last_ack();
     assert_int_equal(a.err, TFG_ERR_GRASP_MODE);
     assert_int_equal(a.detail, LINK_MODE_FORCE);
-    assert_int_equal(n_move, 0);
-    grip_mode = LINK_MODE_POSITION;
+    assert_int_equal(lsf.n_move, 0);
+    lsf.mode = LINK_MODE_POSITION;
     send_msg(&m);
     assert_int_equal(last_ack().err, TFG_OK);
-    assert_int_equal(n_move, 1);
-    assert_int_equal(last_width, 40000);
-    assert_int_equal(last_move_ceiling, LINK_SRV_HARD_CEILING_mN); // 0 = the hard ceiling
+    assert_int_equal(lsf.n_move, 1);
+    assert_int_equal(lsf.last_width, 40000);
+    assert_int_equal(lsf.last_move_ceiling, LINK_SRV_HARD_CEILING_mN); // 0 = the hard ceiling
 }
 
 static void test_move_to_ceiling_above_hard_ceiling_is_refused(void **state)
 {
     (void)state;
-    grip_mode = LINK_MODE_POSITION;
+    lsf.mode = LINK_MODE_POSITION;
     link_msg_t m = {.id = LINK_MSG_MOVE_TO};
     m.u.move_to.ceiling_mN = LINK_SRV_HARD_CEILING_mN + 1;
     send_msg(&m);
     link_ack_t a = last_ack();
     assert_int_equal(a.err, TFG_ERR_LIMIT_FORCE);
     assert_int_equal(a.detail, LINK_SRV_HARD_CEILING_mN);
-    assert_int_equal(n_move, 0);
+    assert_int_equal(lsf.n_move, 0);
 }
 
 static uint8_t blob[300];
@@ -674,12 +474,12 @@ static void test_calib_put_in_chunks_then_commit_stores_the_blob(void **state)
     assert_int_equal(a.err, TFG_OK);
     assert_int_equal(a.detail, 256); // bytes staged so far
     assert_int_equal(put_chunk(300u, 256u, 44u).err, TFG_OK);
-    assert_int_equal(n_calib_put, 0); // nothing is stored before the commit
+    assert_int_equal(lsf.n_calib_put, 0); // nothing is stored before the commit
     assert_int_equal(commit(300u, link_crc32(0u, blob, 300u), 77u).err, TFG_OK);
-    assert_int_equal(n_calib_put, 1);
-    assert_int_equal(calib_len, 300u);
-    assert_memory_equal(calib_store, blob, 300u);
-    assert_int_equal(calib_stored_id, 77u);
+    assert_int_equal(lsf.n_calib_put, 1);
+    assert_int_equal(lsf.calib_len, 300u);
+    assert_memory_equal(lsf.calib_store, blob, 300u);
+    assert_int_equal(lsf.calib_stored_id, 77u);
 }
 
 static void test_calib_commit_with_a_wrong_crc_is_refused_and_stores_nothing(void **state)
@@ -689,7 +489,7 @@ static void test_calib_commit_with_a_wrong_crc_is_refused_and_stores_nothing(voi
     put_chunk(100u, 0u, 100u);
     link_ack_t a = commit(100u, link_crc32(0u, blob, 100u) ^ 1u, 5u);
     assert_int_equal(a.err, TFG_ERR_CAL_STAGE_CRC);
-    assert_int_equal(n_calib_put, 0);
+    assert_int_equal(lsf.n_calib_put, 0);
     // The staging is spent: a second commit has nothing to store.
     assert_int_equal(commit(100u, link_crc32(0u, blob, 100u), 5u).err, TFG_ERR_CAL_STAGE_LENGTH);
 }
@@ -705,7 +505,7 @@ static void test_calib_chunks_out_of_order_or_short_are_refused_with_the_offset(
     a = commit(300u, link_crc32(0u, blob, 300u), 1u);
     assert_int_equal(a.err, TFG_ERR_CAL_STAGE_LENGTH);
     assert_int_equal(a.detail, 100); // staged bytes
-    assert_int_equal(n_calib_put, 0);
+    assert_int_equal(lsf.n_calib_put, 0);
 }
 
 static void test_calib_chunk_beyond_its_blob_or_the_buffer_is_refused(void **state)
@@ -722,7 +522,7 @@ static void test_calib_refused_by_the_grip_travels_in_the_ack(void **state)
 {
     (void)state;
     fill_blob();
-    calib_rc = TFG_ERR_CAL_UNIT;
+    lsf.calib_rc = TFG_ERR_CAL_UNIT;
     put_chunk(40u, 0u, 40u);
     assert_int_equal(commit(40u, link_crc32(0u, blob, 40u), 1u).err, TFG_ERR_CAL_UNIT);
 }
@@ -744,9 +544,9 @@ static void test_calib_get_reads_the_record_in_chunks_with_its_crc(void **state)
 {
     (void)state;
     fill_blob();
-    memcpy(calib_store, blob, 300u);
-    calib_len = 300u;
-    calib_stored_id = 42u;
+    memcpy(lsf.calib_store, blob, 300u);
+    lsf.calib_len = 300u;
+    lsf.calib_stored_id = 42u;
     link_calib_chunk_t c = get_chunk(0u);
     assert_int_equal(c.total_len, 300u);
     assert_int_equal(c.calib_id, 42u);
@@ -771,22 +571,22 @@ static void test_reboot_needs_its_magic_and_reaches_the_grip(void **state)
     size_t len = frame_raw(LINK_MSG_REBOOT, host_seq++, p, sizeof(p), wire);
     assert_int_equal(link_srv_rx(&srv, wire, len, 0u), len);
     assert_int_equal(last_ack().err, TFG_ERR_LINK_FIELD_RANGE);
-    assert_int_equal(n_reboot, 0);
+    assert_int_equal(lsf.n_reboot, 0);
     send_msg(&m);
     assert_int_equal(last_ack().err, TFG_OK);
-    assert_int_equal(n_reboot, 1);
+    assert_int_equal(lsf.n_reboot, 1);
     link_msg_t b = {.id = LINK_MSG_BOOTLOADER};
     b.u.bootloader.magic = 0x44465521u;
     send_msg(&b);
     assert_int_equal(last_ack().err, TFG_OK);
-    assert_int_equal(n_boot, 1);
-    assert_int_equal(n_reboot, 1);
+    assert_int_equal(lsf.n_boot, 1);
+    assert_int_equal(lsf.n_reboot, 1);
 }
 
 static void test_calib_drive_needs_its_magic_and_reaches_the_grip_with_both_pwms(void **state)
 {
     (void)state;
-    n_calib_drive = 0;
+    lsf.n_calib_drive = 0;
     uint8_t p[8];
     link_put_u16(p, 40u);
     link_put_u16(&p[2], (uint16_t)-12);
@@ -795,16 +595,16 @@ static void test_calib_drive_needs_its_magic_and_reaches_the_grip_with_both_pwms
     size_t len = frame_raw(LINK_MSG_CALIB_DRIVE, host_seq++, p, sizeof(p), wire);
     assert_int_equal(link_srv_rx(&srv, wire, len, 0u), len);
     assert_int_equal(last_ack().err, TFG_ERR_LINK_FIELD_RANGE);
-    assert_int_equal(n_calib_drive, 0);
+    assert_int_equal(lsf.n_calib_drive, 0);
     link_msg_t m = {.id = LINK_MSG_CALIB_DRIVE};
     m.u.calib_drive.magic = 0x43414C44u;
     m.u.calib_drive.pwm[0] = 40;
     m.u.calib_drive.pwm[1] = -12;
     send_msg(&m);
     assert_int_equal(last_ack().err, TFG_OK);
-    assert_int_equal(n_calib_drive, 1);
-    assert_int_equal(last_pwm[0], 40);
-    assert_int_equal(last_pwm[1], -12);
+    assert_int_equal(lsf.n_calib_drive, 1);
+    assert_int_equal(lsf.last_pwm[0], 40);
+    assert_int_equal(lsf.last_pwm[1], -12);
     m.u.calib_drive.pwm[0] = 300; // clamped by the grip: still an OK ack, detail the clamp
     send_msg(&m);
     link_ack_t a = last_ack();
@@ -814,26 +614,26 @@ static void test_calib_drive_needs_its_magic_and_reaches_the_grip_with_both_pwms
     t.u.set_thermal_mode.thermal_mode = LINK_THERMAL_MODE_SENSOR;
     send_msg(&t);
     assert_int_equal(last_ack().err, TFG_OK);
-    assert_int_equal(last_thermal_mode, LINK_THERMAL_MODE_SENSOR);
-    link_srv_init(&srv, &basic_ops); // a grip without them: refused, never driven
+    assert_int_equal(lsf.last_thermal_mode, LINK_THERMAL_MODE_SENSOR);
+    link_srv_init(&srv, &lsf_basic_ops); // a grip without them: refused, never driven
     send_msg(&m);
     assert_int_equal(last_ack().err, TFG_ERR_LINK_UNSUPPORTED);
     send_msg(&t);
     assert_int_equal(last_ack().err, TFG_ERR_LINK_UNSUPPORTED);
-    assert_int_equal(n_calib_drive, 2);
+    assert_int_equal(lsf.n_calib_drive, 2);
 }
 
 static void test_clear_faults_is_refused_while_their_cause_is_present(void **state)
 {
     (void)state;
-    grip_faults = LINK_FAULT_BUS | LINK_FAULT_OVERHEAT;
+    lsf.faults = LINK_FAULT_BUS | LINK_FAULT_OVERHEAT;
     link_msg_t m = {.id = LINK_MSG_CLEAR_FAULTS};
     m.u.clear_faults.fault_mask = LINK_FAULT_BUS | LINK_FAULT_LINK_TIMEOUT;
     send_msg(&m);
     link_ack_t a = last_ack();
     assert_int_equal(a.err, TFG_ERR_GRIP_FAULT_ACTIVE);
     assert_int_equal(a.detail, LINK_FAULT_BUS);
-    grip_faults = LINK_FAULT_OVERHEAT; // the bus came back
+    lsf.faults = LINK_FAULT_OVERHEAT; // the bus came back
     send_msg(&m);
     assert_int_equal(last_ack().err, TFG_OK);
 }

@@ -1,7 +1,9 @@
 # SPDX-License-Identifier: Apache-2.0
 """``tfg bench link``: what the link framing carries on full-speed USB (tfg.link.usb_model),
 the protocol overhead per frame, the host's own framing speed, and the firmware producing 1 kHz
-state telemetry in lockstep. Results go into firmware/link/LINK_RESULTS.md with the machine."""
+state telemetry in lockstep. Results go into firmware/link/LINK_RESULTS.md with the machine.
+``--model-only`` prints the model alone (sizes, capacity, the mix); ``python -m tfg.link.budget``
+is that command."""
 
 from __future__ import annotations
 
@@ -31,6 +33,11 @@ def add_parser(bench_sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seconds", type=float, default=2.0, help="modelled time, s (default 2)")
     p.add_argument(
         "--no-lockstep", action="store_true", help="skip the firmware run (needs libtfg_fw)"
+    )
+    p.add_argument(
+        "--model-only",
+        action="store_true",
+        help="only the model: sizes, capacity and the mix (no decoder timing, no firmware run)",
     )
     p.add_argument("--json", action="store_true", help="print results as JSON")
     p.set_defaults(run=_run)
@@ -80,59 +87,69 @@ def firmware_state_rate(seconds: float = 1.0) -> dict:
 
 
 def results(args: argparse.Namespace) -> dict:
-    from tfg.link import budget as bd
     from tfg.link import usb_model as um
 
-    b = bd.budget(args.state_hz, args.tactile_hz)
     out = {
         "model": {
-            "usb_frame_ms": 1,
+            "usb_frame_ms": round(um.USB_FRAME_S * 1000),
             "packet_B": um.PACKET_B,
             "packets_per_frame": um.PACKETS_PER_FRAME,
-            "bus_ceiling_Bps": um.PACKET_B * um.PACKETS_PER_FRAME * 1000,
+            "bus_ceiling_Bps": um.USB_FS_BULK_MAX_BPS,
+            "planning_Bps_derated": um.USB_FS_PLANNING_BPS,
             "device_tlm_slots": um.TLM_SLOTS,
+            "tactile_chunks_per_frame": um.TACTILE_CHUNKS,
         },
-        "overhead": {
-            "per_frame_B_payload_le_241": bd.frame_overhead(64),
-            "per_frame_B_worst": bd.frame_overhead(320),
-            "state_frame_B": b.state_frame_bytes,
-            "tactile_chunk_B": b.tactile_chunk_bytes,
-            "tactile_frame_B": b.tactile_frame_bytes,
-        },
+        "overhead": um.sizes(),
         "capacity_state": asdict(um.simulate(0, 0, args.seconds, saturate="state")),
         "capacity_tactile": asdict(um.simulate(0, 0, args.seconds, saturate="tactile")),
         "mix": asdict(um.simulate(args.state_hz, args.tactile_hz, args.seconds)),
-        "host_decoder": host_decode_rate(),
-        "machine": f"{platform.machine()} {platform.processor() or ''} "
-        f"Python {platform.python_version()}".strip(),
     }
     out["mix"]["fits"] = out["mix"]["dropped"] == 0 and out["mix"]["max_latency_ms"] <= 2.0
+    if args.model_only:
+        return out
+    out["host_decoder"] = host_decode_rate()
+    out["machine"] = (
+        f"{platform.machine()} {platform.processor() or ''} "
+        f"Python {platform.python_version()}".strip()
+    )
     if not args.no_lockstep:
         out["firmware_1khz_state"] = firmware_state_rate()
     return out
 
 
 def render(r: dict, args: argparse.Namespace) -> str:
+    from tfg.link import framing as fr
+    from tfg.link import messages as m
+    from tfg.link import usb_model as um
+
     mo, ov, mix = r["model"], r["overhead"], r["mix"]
     cs, ct = r["capacity_state"], r["capacity_tactile"]
     lines = [
         f"USB FS bulk IN model: {mo['packets_per_frame']} x {mo['packet_B']} B packets per 1 ms "
         f"frame ({mo['bus_ceiling_Bps']:,} B/s), short packet ends the frame's transfer, "
-        f"{mo['device_tlm_slots']} telemetry slots on the device",
-        f"overhead per frame: {ov['per_frame_B_payload_le_241']} B (payload <= 241 B: 9 header"
-        f" + 4 CRC + 1 COBS + 1 delimiter), {ov['per_frame_B_worst']} B worst (320 B payload)",
+        f"{mo['device_tlm_slots']} telemetry slots on the device; planning figure (derated, "
+        f"as the C model test drains): {mo['planning_Bps_derated']:,} B/s",
+        f"overhead per frame: {ov['per_frame_B_payload_le_241']} B (payload <= "
+        f"{um.ONE_COBS_BYTE_MAX_PAYLOAD} B: {fr.HEADER_LEN} header + {fr.CRC_LEN} CRC + 1 COBS"
+        f" + 1 delimiter), {ov['per_frame_B_worst']} B worst ({m.MAX_PAYLOAD} B payload); "
+        f"longest frame {ov['longest_frame_B']} B",
         f"state frame {ov['state_frame_B']} B, tactile chunk {ov['tactile_chunk_B']} B, full "
-        f"tactile frame {ov['tactile_frame_B']} B (worst case)",
+        f"tactile frame ({mo['tactile_chunks_per_frame']} chunks) {ov['tactile_frame_B']} B "
+        "(worst case)",
         f"capacity, state only:   {cs['carried_fps']:,.0f} frames/s, {cs['carried_Bps']:,.0f} B/s",
         f"capacity, tactile only: {ct['carried_fps']:,.0f} chunks/s "
-        f"({ct['carried_fps'] / 4:,.0f} full frames/s), {ct['carried_Bps']:,.0f} B/s",
+        f"({ct['carried_fps'] / mo['tactile_chunks_per_frame']:,.0f} full frames/s), "
+        f"{ct['carried_Bps']:,.0f} B/s",
         f"{args.state_hz:g} Hz state + {args.tactile_hz:g} Hz tactile: {mix['carried_fps']:,.0f} "
         f"frames/s, {mix['carried_Bps']:,.0f} B/s, {100 * mix['bus_utilisation']:.1f} % of the "
         f"packet slots, dropped {mix['dropped']}, worst latency {mix['max_latency_ms']:g} ms: "
         + ("fits" if mix["fits"] else "DOES NOT FIT"),
-        f"host decoder: {r['host_decoder']['frames_per_s']:,.0f} frames/s, "
-        f"{r['host_decoder']['MB_per_s']:.1f} MB/s ({r['machine']})",
     ]
+    if "host_decoder" in r:
+        lines.append(
+            f"host decoder: {r['host_decoder']['frames_per_s']:,.0f} frames/s, "
+            f"{r['host_decoder']['MB_per_s']:.1f} MB/s ({r['machine']})"
+        )
     if "firmware_1khz_state" in r:
         f = r["firmware_1khz_state"]
         lines.append(

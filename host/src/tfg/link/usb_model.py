@@ -8,6 +8,10 @@ bus to itself). A short packet (< 64 B) ends the transfer: nothing more moves in
 Telemetry frames enter the device queue at their sample time, whole; the queue holds
 LINK_TXQ_TLM_SLOTS telemetry frames (firmware/core/link/link_txq.h), a frame that finds it
 full is dropped and counted. This is a model of the bus, not a measurement of one.
+
+The one place for the link's size arithmetic (overhead per frame, COBS worst case, the sizes of
+the state frame and the tactile chunk) and its capacity on full-speed USB. ``tfg bench link``
+prints both; ``python -m tfg.link.budget`` is an alias of ``tfg bench link --model-only``.
 """
 
 from __future__ import annotations
@@ -20,10 +24,63 @@ from tfg.link import framing as fr
 from tfg.link import messages as m
 
 USB_FRAME_S = 0.001
+"""Length of one full-speed USB frame (s)."""
 PACKET_B = 64
+"""Largest full-speed bulk packet (bytes)."""
 PACKETS_PER_FRAME = 19
+"""Bulk packets the host controller fetches per USB frame with the bus to itself (count)."""
+USB_FS_BULK_MAX_BPS = PACKETS_PER_FRAME * PACKET_B * round(1 / USB_FRAME_S)
+"""Full-speed bulk ceiling: 19 packets x 64 bytes per 1 ms USB frame (bytes/s)."""
+USB_FS_PLANNING_BPS = 1_000_000
+"""Derated planning figure (bytes/s), not a capacity: what the C-side model test
+(firmware/tests/core/link/test_link_txq.c) drains, 1000 bytes per 1 ms step, leaving ~18 % of
+the bus ceiling for host controller scheduling and OUT traffic. Capacities come from simulate()."""
 TLM_SLOTS = 8
 """Telemetry frames the device queue holds (LINK_TXQ_TLM_SLOTS)."""
+
+TACTILE_PADS = 2
+"""Tactile pads on the gripper (count)."""
+TACTILE_ROWS = TACTILE_COLS = 16
+"""Taxel rows and columns of one pad (count)."""
+TACTILE_TAXELS = TACTILE_PADS * TACTILE_ROWS * TACTILE_COLS
+"""Taxels in a full tactile frame: 2 pads x 16 x 16 (count)."""
+CHUNK_TAXELS = m.TactileChunk.SPEC.tail.max_count
+"""Taxels one tactile_chunk carries (count, 128: 8 rows of one pad)."""
+TACTILE_CHUNKS = -(-TACTILE_TAXELS // CHUNK_TAXELS)
+"""Chunks of one full tactile frame (count)."""
+ONE_COBS_BYTE_MAX_PAYLOAD = 254 - fr.HEADER_LEN - fr.CRC_LEN
+"""Longest payload whose frame COBS lengthens by exactly one byte (bytes, 241)."""
+
+
+def frame_overhead(n_payload: int) -> int:
+    """Worst-case bytes a frame adds to a payload of n_payload bytes: header, CRC, COBS, 0x00.
+
+    COBS adds exactly 1 byte while header + payload + CRC is at most 254 bytes (zeros are
+    replaced, not added to), and ceil(n / 254) beyond that.
+    """
+    return fr.wire_max_len(n_payload) - n_payload
+
+
+def wire_len(cls: type[m.Message], n_tail: int | None = None) -> int:
+    """Worst-case wire bytes of one message frame; n_tail elements in its tail (None: most)."""
+    spec = cls.SPEC
+    tail = 0
+    if spec.tail is not None:
+        tail = spec.tail_elem * (spec.tail.max_count if n_tail is None else n_tail)
+    return fr.wire_max_len(spec.min_len + tail)
+
+
+def sizes() -> dict[str, int]:
+    """Worst-case frame sizes on the wire (bytes), keyed as in ``tfg bench link --json``."""
+    chunk = wire_len(m.TactileChunk)
+    return {
+        "per_frame_B_payload_le_241": frame_overhead(ONE_COBS_BYTE_MAX_PAYLOAD),
+        "per_frame_B_worst": frame_overhead(m.MAX_PAYLOAD),
+        "longest_frame_B": fr.MAX_WIRE,
+        "state_frame_B": wire_len(m.State),
+        "tactile_chunk_B": chunk,
+        "tactile_frame_B": TACTILE_CHUNKS * chunk,
+    }
 
 
 @dataclass(frozen=True)
@@ -65,19 +122,21 @@ def state_wire(rng: random.Random) -> bytes:
 
 
 def tactile_wires(rng: random.Random, frame_id: int) -> list[bytes]:
-    """The 4 chunks of one full tactile frame (2 pads x 16 x 16 counts)."""
+    """The TACTILE_CHUNKS chunks of one full tactile frame (2 pads x 16 x 16 counts)."""
+    rows = CHUNK_TAXELS // TACTILE_COLS
+    per_pad = TACTILE_ROWS // rows
     out = []
-    for k in range(4):
-        counts = [rng.randint(0, 4095) for _ in range(128)]
+    for k in range(TACTILE_CHUNKS):
+        counts = [rng.randint(0, 4095) for _ in range(CHUNK_TAXELS)]
         c = m.TactileChunk(
             frame_id=frame_id & 0xFFFF,
             t_scan_us=rng.getrandbits(32),
-            pad=k // 2,
-            row0=8 * (k % 2),
-            n_rows=8,
-            n_cols=16,
+            pad=k // per_pad,
+            row0=rows * (k % per_pad),
+            n_rows=rows,
+            n_cols=TACTILE_COLS,
             chunk_index=k,
-            n_chunks=4,
+            n_chunks=TACTILE_CHUNKS,
             counts=counts,
         )
         out.append(fr.encode_frame(c.SPEC.id, c.encode(), rng.randint(0, 0xFFFF), 0))
