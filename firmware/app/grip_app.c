@@ -408,6 +408,11 @@ static int16_t grip_dC(float c)
     return (int16_t)(d >= 0.0f ? d + 0.5f : d - 0.5f);
 }
 
+uint32_t grip_app_ticks(void)
+{
+    return grip_g.ticks;
+}
+
 void grip_app_status(grip_status_t *out)
 {
     const grip_app_t *g = &grip_g;

@@ -129,6 +129,9 @@ uint32_t grip_app_calib_get(uint8_t out[FORCE_CALIB_REC_BYTES]);
 /// Copy the status.
 void grip_app_status(grip_status_t *out);
 
+/// Control ticks since init (count); cheap, for callers that run on every wake-up.
+uint32_t grip_app_ticks(void);
+
 /// Pop the oldest grasp event; false if none.
 bool grip_app_pop_event(grasp_event_t *out);
 

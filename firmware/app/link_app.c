@@ -373,9 +373,8 @@ void link_app_step(uint32_t now_us)
     link_g.up_rem_us %= 1000u;
     do_rx(now_us);
     if (hal_link_connected()) {
-        grip_status_t st;
-        grip_app_status(&st);
-        link_srv_poll(&link_g.srv, st.ticks, now_us);
+        // The loop wakes for every tactile scan line: the ticks, not a whole status copy.
+        link_srv_poll(&link_g.srv, grip_app_ticks(), now_us);
         do_tx();
     }
     do_rx(now_us); // room may have been made by the write

@@ -297,8 +297,13 @@ static void test_ticks_follow_bus_cycles_with_a_fallback(void **state)
     grip_app_step(now + 100u); // no new cycle: nothing to do
     assert_int_equal(fake_goal_writes, writes);
     assert_int_equal(grip_app_next_wakeup_us(), now + 10000u);
+    uint32_t ticks = grip_app_ticks();
     grip_app_step(now + 10000u); // the bus went quiet: the fallback tick runs
     assert_int_equal(fake_goal_writes, writes + 1u);
+    assert_int_equal(grip_app_ticks(), ticks + 1u);
+    grip_status_t st;
+    grip_app_status(&st);
+    assert_int_equal(st.ticks, grip_app_ticks()); // the cheap accessor and the status agree
 }
 
 static void test_stale_feedback_turns_into_a_fault(void **state)
