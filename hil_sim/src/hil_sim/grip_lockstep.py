@@ -25,7 +25,11 @@ N_FINGERS = 2
 CALIB_SCHEMA_VERSION = 1
 CALIB_MAX_POINTS = 32
 CALIB_MAGIC = 0x42414354
-CALIB_RECORD_BYTES = 12 + 36 + 8 * CALIB_MAX_POINTS
+CALIB_HEADER = struct.Struct("<III")  # magic, payload length, CRC-32 of the payload
+CALIB_FIXED = struct.Struct("<HHIIhHHHiiII")  # the payload's fixed fields (see encode)
+CALIB_POINT = struct.Struct("<HHi")  # pwm counts, reserved, force mN
+CALIB_PAYLOAD_BYTES = CALIB_FIXED.size + CALIB_MAX_POINTS * CALIB_POINT.size
+CALIB_RECORD_BYTES = CALIB_HEADER.size + CALIB_PAYLOAD_BYTES
 HARD_CEILING_mN = 45_000
 FORCE_MIN_mN = 450
 PWM_ABS_MAX = 300
@@ -161,15 +165,15 @@ class CalibTable:
     def encode(self) -> bytes:
         """The stored record: 12-byte header (magic, length, CRC-32) + fixed payload."""
         pts = list(self.points)[:CALIB_MAX_POINTS]
-        payload = struct.pack(
-            "<HHIIhHHHiiII", self.schema_version, len(self.points), self.unit_id & 0xFFFFFFFF,
+        payload = CALIB_FIXED.pack(
+            self.schema_version, len(self.points), self.unit_id & 0xFFFFFFFF,
             self.calib_id & 0xFFFFFFFF, self.ref_temp_dC, self.pwm_breakaway, self.pwm_running,
             0, self.pos_open_counts[0], self.pos_open_counts[1], self.travel_um_per_rev,
             self.width_open_um)
         for i in range(CALIB_MAX_POINTS):
             pwm, force = pts[i] if i < len(pts) else (0, 0)
-            payload += struct.pack("<HHi", pwm, 0, force)
-        header = struct.pack("<III", CALIB_MAGIC, len(payload), zlib.crc32(payload))
+            payload += CALIB_POINT.pack(pwm, 0, force)
+        header = CALIB_HEADER.pack(CALIB_MAGIC, len(payload), zlib.crc32(payload))
         return header + payload
 
     @classmethod
@@ -189,13 +193,14 @@ class CalibTable:
 
     @classmethod
     def decode(cls, rec: bytes) -> CalibTable:
-        magic, length, crc = struct.unpack_from("<III", rec, 0)
-        payload = rec[12:12 + length]
+        magic, length, crc = CALIB_HEADER.unpack_from(rec, 0)
+        payload = rec[CALIB_HEADER.size:CALIB_HEADER.size + length]
         if magic != CALIB_MAGIC or zlib.crc32(payload) != crc:
             raise ValueError("not an intact calibration record (magic or CRC)")
-        (ver, n, unit, cid, temp, brk, run, _r, p0, p1, travel, width) = struct.unpack_from(
-            "<HHIIhHHHiiII", payload, 0)
-        pts = [struct.unpack_from("<HHi", payload, 36 + 8 * i) for i in range(min(n, 32))]
+        (ver, n, unit, cid, temp, brk, run, _r, p0, p1, travel, width) = CALIB_FIXED.unpack_from(
+            payload, 0)
+        pts = [CALIB_POINT.unpack_from(payload, CALIB_FIXED.size + CALIB_POINT.size * i)
+               for i in range(min(n, CALIB_MAX_POINTS))]
         return cls([(p, f) for p, _z, f in pts], brk, run, temp, unit, cid, (p0, p1), travel,
                    width, ver)
 
