@@ -13,7 +13,7 @@ SUDO   := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 DEBIAN_PACKAGES := gcc-arm-none-eabi libnewlib-arm-none-eabi cmake libcmocka-dev \
 	qemu-system-arm cppcheck clang libclang-rt-14-dev clang-format python3-venv make
 
-.PHONY: setup setup-debian setup-python build demo test test-c test-python lint bench clean
+.PHONY: setup setup-debian setup-python build demo test test-c test-python lint gen-check bench clean
 
 setup: setup-debian setup-python build
 
@@ -52,8 +52,12 @@ test-c:
 test-python:
 	$(VENV)/bin/pytest -q host/tests hil_sim/tests tests
 
-lint:
+# Every generated file against its generator: exit 1 names the stale file and the command.
+gen-check:
 	$(VPY) firmware/tools/gen_control_table.py --check
+	$(VPY) firmware/tools/gen_link.py --check
+
+lint: gen-check
 	$(VENV)/bin/ruff check host hil_sim tests firmware/tools
 	cppcheck --quiet --error-exitcode=1 --std=c11 --enable=warning,performance,portability \
 		--inline-suppr -I firmware/core -I firmware/hal firmware/core firmware/app firmware/ports

@@ -11,6 +11,7 @@
 #include "bus/dxl_bringup.h"
 #include "bus/dxl_master.h"
 #include "bus_app.h"
+#include "tfg_limits.h"
 
 #define BUS_APP_EVQ_LEN 32u               // events kept for the host (count)
 #define BUS_APP_DROP_AFTER 3u             // failed cycles in a row before a servo leaves the cycle
@@ -22,8 +23,8 @@
 // the bus (SYNC_WRITE has no status), so the register is read this often.
 #define BUS_APP_WDT_CHECK_US 50000u // (us)
 #define BUS_APP_STARVE_TICKS 3u     // ticks a background request may wait for a gap (count)
-#define BUS_APP_PWM_MAX 885         // Goal PWM magnitude for 100 % (raw)
-#define BUS_APP_HW_UNKNOWN 0x100u   // BUS_EV_ALERT value when Hardware Error Status was unreadable
+#define BUS_APP_PWM_MAX TFG_LIMIT_PWM_FULL_SCALE // Goal PWM magnitude for 100 % (raw)
+#define BUS_APP_HW_UNKNOWN 0x100u // BUS_EV_ALERT value when Hardware Error Status was unreadable
 
 /// Who the master is working for.
 typedef enum {

@@ -23,13 +23,14 @@
 #include "grip_app.h"
 #include "tactile/tact_proc.h"
 #include "tfg_err.h"
+#include "tfg_limits.h"
 
-#define FORCE_NET_APP_PERIOD_MIN_US 2000u   ///< fastest rate: 500 Hz (us)
-#define FORCE_NET_APP_PERIOD_MAX_US 100000u ///< slowest rate: 10 Hz (us)
-#define FORCE_NET_APP_HARD_CEILING_mN 45000 ///< never asks for more (mN)
-#define FORCE_NET_APP_FORCE_MIN_mN 450      ///< never asks for less: the gripper's floor (mN)
-#define FORCE_NET_APP_HIST_SLOTS 5u         ///< tactile snapshots kept for the change channels
-#define FORCE_NET_APP_SNAP_US 5000u         ///< snapshot spacing (us): history / (slots - 1)
+#define FORCE_NET_APP_PERIOD_MIN_US 2000u                       ///< fastest rate: 500 Hz (us)
+#define FORCE_NET_APP_PERIOD_MAX_US 100000u                     ///< slowest rate: 10 Hz (us)
+#define FORCE_NET_APP_HARD_CEILING_mN TFG_LIMIT_HARD_CEILING_mN ///< never asks for more (mN)
+#define FORCE_NET_APP_FORCE_MIN_mN TFG_LIMIT_MIN_FORCE_mN ///< never asks for less: the floor (mN)
+#define FORCE_NET_APP_HIST_SLOTS 5u ///< tactile snapshots kept for the change channels
+#define FORCE_NET_APP_SNAP_US 5000u ///< snapshot spacing (us): history / (slots - 1)
 
 /// Status flag bits (force_net_app_stats_t.flags).
 enum {

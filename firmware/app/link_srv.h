@@ -19,11 +19,12 @@
 #include "link/link_seq.h"
 #include "link/link_txq.h"
 #include "tfg_err.h"
+#include "tfg_limits.h"
 
-#define LINK_SRV_STATE_DECIMATION 10u  ///< default: state every 10 control ticks (100 Hz at 1 kHz)
-#define LINK_SRV_HARD_CEILING_mN 45000 ///< no force request above this is ever obeyed (mN)
-#define LINK_SRV_FORCE_MIN_mN 450      ///< smallest force a grasp may ask for (mN)
-#define LINK_SRV_CALIB_MAX_BYTES 320u  ///< largest calibration blob staged or read (bytes)
+#define LINK_SRV_STATE_DECIMATION 10u ///< default: state every 10 control ticks (100 Hz at 1 kHz)
+#define LINK_SRV_HARD_CEILING_mN TFG_LIMIT_HARD_CEILING_mN ///< no force above this is obeyed (mN)
+#define LINK_SRV_FORCE_MIN_mN TFG_LIMIT_MIN_FORCE_mN ///< smallest force a grasp may ask for (mN)
+#define LINK_SRV_CALIB_MAX_BYTES 320u ///< largest calibration blob staged or read (bytes)
 
 /// What the server drives; every call gets the firmware time (us). Return tfg_err_t codes.
 typedef struct {

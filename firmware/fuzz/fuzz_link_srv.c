@@ -34,9 +34,9 @@
         }                                                                                          \
     } while (0)
 
-#define FUZZ_PWM_MAX 300          // calib_drive pwm schema bound (counts)
-#define FUZZ_DECIMATION_MAX 1000u // telemetry_config schema bound (count)
-#define FUZZ_WIDTH_MAX_um 200000  // move_to width schema bound (um)
+#define FUZZ_PWM_MAX TFG_LIMIT_PWM_ABS_MAX // calib_drive pwm schema bound (counts)
+#define FUZZ_DECIMATION_MAX 1000u          // telemetry_config schema bound (count)
+#define FUZZ_WIDTH_MAX_um 200000           // move_to width schema bound (um)
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 

@@ -3,7 +3,8 @@
 """Generate the host-link messages for C (firmware) and Python (tfg) from one schema.
 
 Inputs:  firmware/link/tfg_link.schema.toml, firmware/core/tfg_err.h (error codes)
-Outputs: firmware/core/link/link_msgs.{h,c}, host/src/tfg/link/messages.py
+Outputs: firmware/core/link/link_msgs.{h,c}, host/src/tfg/link/messages.py,
+         firmware/core/tfg_limits.h (the schema's [limits] for code outside the link)
 
     python3 firmware/tools/gen_link.py           # write the outputs
     python3 firmware/tools/gen_link.py --check   # exit 1 if a committed output is stale
@@ -30,6 +31,7 @@ SCHEMA = Path("firmware/link/tfg_link.schema.toml")
 OUT_H = Path("firmware/core/link/link_msgs.h")
 OUT_C = Path("firmware/core/link/link_msgs.c")
 OUT_PY = Path("host/src/tfg/link/messages.py")
+OUT_LIMITS = Path("firmware/core/tfg_limits.h")
 COMMAND = "python3 firmware/tools/gen_link.py"
 
 
@@ -37,7 +39,8 @@ def render_all(root: Path = ROOT) -> dict[Path, str]:
     """Every output (path relative to root) and its text."""
     s = link_schema.load(root / SCHEMA, root)
     return {OUT_H: link_gen_c.render_h(s, COMMAND), OUT_C: link_gen_c.render_c(s, COMMAND),
-            OUT_PY: link_gen_py.render_py(s, COMMAND)}
+            OUT_PY: link_gen_py.render_py(s, COMMAND),
+            OUT_LIMITS: link_gen_c.render_limits_h(s, COMMAND)}
 
 
 def stale(outputs: dict[Path, str], root: Path = ROOT) -> list[Path]:

@@ -160,6 +160,20 @@ def render_msg_h(m: Message) -> list[str]:
     return out + [""]
 
 
+def render_limits_h(s: Schema, command: str) -> str:
+    """firmware/core/tfg_limits.h: the schema's [limits] as macros, for code outside the link."""
+    out = banner(s, command) + [
+        "// Limits both ends of the link agree on (the schema's [limits]).",
+        "#ifndef TFG_LIMITS_H",
+        "#define TFG_LIMITS_H",
+        "",
+    ]
+    for lim in s.limits.values():
+        out += wrap("/// ", f"{lim.doc} ({lim.unit or 'count'})")
+        out.append(f"#define TFG_LIMIT_{lim.const} {lim.value}")
+    return "\n".join(out + ["", "#endif", ""])
+
+
 def render_h(s: Schema, command: str) -> str:
     out = banner(s, command) + [
         "// Host link messages: IDs, enums, payload structs and their packed little-endian codecs.",

@@ -188,6 +188,12 @@ def render_py(s: Schema, command: str) -> str:
         '"""Longest payload of any frame (bytes)."""',
         f"CHUNK_BYTES = {s.chunk_bytes}",
         '"""Data bytes per chunk of chunked transfers (bytes)."""',
+        *[line for lim in s.limits.values()
+          for line in (f"{lim.const} = {lim.value}", f'"""{lim.doc} ({lim.unit or "count"})."""')],
+        "LIMITS: dict[str, int] = {",
+        *[f"    {q(lim.name)}: {lim.const}," for lim in s.limits.values()],
+        "}",
+        '"""The schema\'s [limits] by name (raw units: the suffix of the name)."""',
         "",
         "",
         "class Err(IntEnum):",
@@ -216,7 +222,8 @@ def render_py(s: Schema, command: str) -> str:
             "",
             "",
             "__all__ = ["]
-    public = ["CHUNK_BYTES", "ERR_DOC", "Err", "LinkError", "MAX_PAYLOAD", "MESSAGES", "Message",
+    public = ["CHUNK_BYTES", "ERR_DOC", "Err", "LIMITS", "LinkError", "MAX_PAYLOAD", "MESSAGES",
+              "Message", *[lim.const for lim in s.limits.values()],
               "MsgClass", "PROTO_VERSION", "SCHEMA_HASH", "SCHEMA_SHA256", "decode_payload",
               *[camel(e.name) for e in s.enums.values()], *names]
     out += [f"    {q(n)}," for n in sorted(public)] + ["]"]

@@ -63,6 +63,21 @@ class EnumValue:
 
 
 @dataclass(frozen=True)
+class Limit:
+    name: str                 # snake_case ending in its unit suffix: hard_ceiling_mN
+    value: int
+    unit: str
+    doc: str
+
+    @property
+    def const(self) -> str:
+        """Constant name: upper case, the unit suffix kept as written (HARD_CEILING_mN)."""
+        suffix = UNIT_SUFFIX[self.unit]
+        base = self.name.removesuffix(suffix) if suffix else self.name
+        return base.upper() + suffix
+
+
+@dataclass(frozen=True)
 class Enum:
     name: str
     type: str
@@ -136,6 +151,7 @@ class Schema:
     chunk_bytes: int
     doc: str
     enums: dict[str, Enum]
+    limits: dict[str, Limit]
     errors: list[ErrCode]
     messages: list[Message]
     err_source: str
@@ -195,10 +211,19 @@ def _load_enum(name: str, raw: dict, is_flags: bool) -> Enum:
     return Enum(name, typ, _doc(raw, where), tuple(values), is_flags)
 
 
-def _bound(raw: dict, key: str, typ: str, w: str) -> int | float | None:
+def _bound(raw: dict, key: str, typ: str, w: str,
+           limits: dict[str, Limit]) -> int | float | None:
     if key not in raw:
         return None
     v = raw[key]
+    if isinstance(v, str):  # a limit by name ("-name": its negative): the number has one home
+        sign, ref = (-1, v[1:]) if v.startswith("-") else (1, v)
+        if ref not in limits:
+            raise SchemaError(f"{w}: {key} = '{v}' names no entry of [limits]")
+        if limits[ref].unit != raw.get("unit", ""):
+            raise SchemaError(f"{w}: {key} = '{v}' is in {limits[ref].unit or 'no unit'}, "
+                              f"the field in {raw.get('unit', '') or 'no unit'}")
+        v = sign * limits[ref].value
     if typ == "f32":
         if not isinstance(v, (int, float)) or isinstance(v, bool):
             raise SchemaError(f"{w}: {key} must be a number")
@@ -211,7 +236,8 @@ def _bound(raw: dict, key: str, typ: str, w: str) -> int | float | None:
     return v
 
 
-def _load_field(raw: dict, w: str, enums: dict[str, Enum]) -> Field:
+def _load_field(raw: dict, w: str, enums: dict[str, Enum],
+                limits: dict[str, Limit]) -> Field:
     _only(raw, {"name", "type", "doc", "unit", "count", "max_count", "min", "max", "enum",
                 "flags", "scale"}, w)
     name = _need(raw, "name", w, str)
@@ -250,7 +276,7 @@ def _load_field(raw: dict, w: str, enums: dict[str, Enum]) -> Field:
     scale = raw.get("scale")
     if scale is not None and (not isinstance(scale, (int, float)) or scale <= 0):
         raise SchemaError(f"{w}: scale must be a positive number")
-    lo, hi = _bound(raw, "min", typ, w), _bound(raw, "max", typ, w)
+    lo, hi = _bound(raw, "min", typ, w, limits), _bound(raw, "max", typ, w, limits)
     if (enum or flags or typ == "bool") and (lo is not None or hi is not None):
         raise SchemaError(f"{w}: enum, flags and bool fields take no min/max")
     if lo is not None and hi is not None and lo > hi:
@@ -260,7 +286,7 @@ def _load_field(raw: dict, w: str, enums: dict[str, Enum]) -> Field:
 
 
 def _load_message(raw: dict, k: int, enums: dict[str, Enum], max_payload: int,
-                  chunk_bytes: int) -> Message:
+                  chunk_bytes: int, limits: dict[str, Limit]) -> Message:
     where = f"message[{k}]"
     _only(raw, {"name", "id", "class", "doc", "fields", "reply", "extensible"}, where)
     name = _need(raw, "name", where, str)
@@ -283,7 +309,7 @@ def _load_message(raw: dict, k: int, enums: dict[str, Enum], max_payload: int,
         raise SchemaError(f"{where}: needs at least one field")
     fields, names, offset = [], set(), 0
     for j, rf in enumerate(raw_fields):
-        f = _load_field(rf, f"{where}.fields[{j}]", enums)
+        f = _load_field(rf, f"{where}.fields[{j}]", enums, limits)
         if f.name in names:
             raise SchemaError(f"{where}: duplicate field {f.name}")
         names.add(f.name)
@@ -339,6 +365,24 @@ def load_errors(path: Path) -> list[ErrCode]:
     return codes
 
 
+def _load_limits(raw: dict) -> dict[str, Limit]:
+    limits: dict[str, Limit] = {}
+    for name, body in raw.items():
+        w = f"limits.{name}"
+        if not isinstance(body, dict):
+            raise SchemaError(f"{w}: must be a table {{ value, unit, doc }}")
+        _only(body, {"value", "unit", "doc"}, w)
+        value = _need(body, "value", w, int)
+        unit = body.get("unit", "")
+        if unit not in UNIT_SUFFIX:
+            raise SchemaError(f"{w}: unknown unit '{unit}'")
+        if not _SNAKE.fullmatch(name) or not name.endswith(UNIT_SUFFIX[unit]):
+            raise SchemaError(f"{w}: a limit is snake_case and ends in its unit "
+                              f"({UNIT_SUFFIX[unit] or 'no suffix'})")
+        limits[name] = Limit(name, value, unit, _doc(body, w))
+    return limits
+
+
 def _canonical(s: Schema) -> str:
     def enum_c(e: Enum) -> dict:
         return {"type": e.type, "flags": e.is_flags,
@@ -354,6 +398,7 @@ def _canonical(s: Schema) -> str:
         "protocol": {"version": s.version, "max_payload": s.max_payload,
                      "chunk_bytes": s.chunk_bytes},
         "enums": {n: enum_c(e) for n, e in sorted(s.enums.items())},
+        "limits": {n: [lim.value, lim.unit] for n, lim in sorted(s.limits.items())},
         "errors": [[e.name, e.value] for e in s.errors],
         "messages": [{"id": m.id, "name": m.name, "class": m.cls, "reply": m.reply,
                       "extensible": m.extensible, "fields": [field_c(f) for f in m.fields]}
@@ -368,7 +413,7 @@ def load(schema_path: Path, root: Path) -> Schema:
         raw = tomllib.loads(schema_path.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as exc:
         raise SchemaError(f"{schema_path.name}: {exc}") from exc
-    _only(raw, {"protocol", "enums", "flags", "errors", "message"}, schema_path.name)
+    _only(raw, {"protocol", "limits", "enums", "flags", "errors", "message"}, schema_path.name)
     proto = _need(raw, "protocol", "schema", dict)
     _only(proto, {"version", "max_payload", "chunk_bytes", "doc"}, "protocol")
     version = _need(proto, "version", "protocol", int)
@@ -387,7 +432,8 @@ def load(schema_path: Path, root: Path) -> Schema:
     _only(err_raw, {"source"}, "errors")
     err_source = _need(err_raw, "source", "errors", str)
     errors = load_errors(root / err_source)
-    messages = [_load_message(m, k, enums, max_payload, chunk_bytes)
+    limits = _load_limits(raw.get("limits", {}))
+    messages = [_load_message(m, k, enums, max_payload, chunk_bytes, limits)
                 for k, m in enumerate(_need(raw, "message", "schema", list))]
     ids, names = {}, {}
     for m in messages:
@@ -399,7 +445,7 @@ def load(schema_path: Path, root: Path) -> Schema:
     for m in messages:
         if m.reply is not None and (m.reply not in names or names[m.reply].cls != "reply"):
             raise SchemaError(f"message '{m.name}': reply '{m.reply}' is not a reply message")
-    s = Schema(version, max_payload, chunk_bytes, _doc(proto, "protocol"), enums, errors,
+    s = Schema(version, max_payload, chunk_bytes, _doc(proto, "protocol"), enums, limits, errors,
                sorted(messages, key=lambda m: m.id), err_source)
     s.canonical = _canonical(s)
     digest = hashlib.sha256(s.canonical.encode("ascii")).digest()

@@ -15,16 +15,19 @@
 #include <stdint.h>
 
 #include "tfg_err.h"
+#include "tfg_limits.h"
 
 #define FORCE_CALIB_SCHEMA_VERSION 1u ///< layout/meaning version of force_calib_t (integer)
 #define FORCE_CALIB_MAX_POINTS 32u    ///< most points in one table (count)
 #define FORCE_CALIB_MIN_POINTS 2u     ///< fewest points in one table (count)
 #define FORCE_N_FINGERS 2u            ///< fingers (one servo each)
 
-#define FORCE_HARD_CEILING_mN 45000 ///< grip force nothing may exceed (mN), the paper's 45 N
-#define FORCE_MIN_mN 450            ///< smallest commandable grip force (mN), the paper's 0.45 N
-#define FORCE_PWM_FULL_SCALE 885    ///< Goal PWM for 100 % duty (counts)
-#define FORCE_PWM_ABS_MAX 300       ///< PWM no table may need for its top point (counts, 34 %)
+// The limits live in the link schema ([limits]), so host and firmware cannot disagree.
+#define FORCE_HARD_CEILING_mN TFG_LIMIT_HARD_CEILING_mN ///< grip force nothing may exceed (mN)
+#define FORCE_MIN_mN TFG_LIMIT_MIN_FORCE_mN             ///< smallest commandable grip force (mN)
+#define FORCE_PWM_FULL_SCALE TFG_LIMIT_PWM_FULL_SCALE   ///< Goal PWM for 100 % duty (counts)
+#define FORCE_PWM_ABS_MAX                                                                          \
+    TFG_LIMIT_PWM_ABS_MAX ///< PWM no table may need for its top point (counts)
 // 45 N * 8.5 mm / 1.5 N*m * 885 = 225.7, plus 2.3 counts of friction (the 0.45 N floor),
 // plus 4 counts (2 %, the force accuracy asked for) for a motor weaker than the datasheet's:
 // the simulated unit needs 230. The controller clamps every mode to it (scaled up only as

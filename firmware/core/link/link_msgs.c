@@ -217,11 +217,11 @@ tfg_err_t link_grasp_decode(link_grasp_t *m, const uint8_t *buf, size_t n)
         return TFG_ERR_LINK_PAYLOAD_LONG;
     }
     m->force_mN = link_get_i32(&buf[0u]);
-    if (m->force_mN < 0 || m->force_mN > 100000) {
+    if (m->force_mN < 0 || m->force_mN > 45000) {
         return TFG_ERR_LINK_FIELD_RANGE;
     }
     m->ceiling_mN = link_get_i32(&buf[4u]);
-    if (m->ceiling_mN < 0 || m->ceiling_mN > 100000) {
+    if (m->ceiling_mN < 0 || m->ceiling_mN > 45000) {
         return TFG_ERR_LINK_FIELD_RANGE;
     }
     m->speed_mm_s = link_get_u16(&buf[8u]);
@@ -255,7 +255,7 @@ tfg_err_t link_set_force_decode(link_set_force_t *m, const uint8_t *buf, size_t 
         return TFG_ERR_LINK_PAYLOAD_LONG;
     }
     m->force_mN = link_get_i32(&buf[0u]);
-    if (m->force_mN < 0 || m->force_mN > 100000) {
+    if (m->force_mN < 0 || m->force_mN > 45000) {
         return TFG_ERR_LINK_FIELD_RANGE;
     }
     return TFG_OK;
@@ -343,7 +343,7 @@ tfg_err_t link_move_to_decode(link_move_to_t *m, const uint8_t *buf, size_t n)
         return TFG_ERR_LINK_FIELD_RANGE;
     }
     m->ceiling_mN = link_get_i32(&buf[6u]);
-    if (m->ceiling_mN < 0 || m->ceiling_mN > 100000) {
+    if (m->ceiling_mN < 0 || m->ceiling_mN > 45000) {
         return TFG_ERR_LINK_FIELD_RANGE;
     }
     return TFG_OK;

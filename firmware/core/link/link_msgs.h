@@ -14,7 +14,7 @@
 #include "tfg_err.h"
 
 #define LINK_PROTO_VERSION 1u ///< protocol version in every frame header
-#define LINK_SCHEMA_HASH UINT32_C(0x4D6ADFCE) ///< SHA-256 of the schema's wire content, first 4 bytes LE
+#define LINK_SCHEMA_HASH UINT32_C(0x887327EC) ///< SHA-256 of the schema's wire content, first 4 bytes LE
 #define LINK_MAX_PAYLOAD 320u ///< longest payload of any frame (bytes)
 #define LINK_CHUNK_BYTES 256u ///< data bytes per transfer chunk (bytes)
 #define LINK_N_MSGS 28u ///< messages in the schema (count)
@@ -92,8 +92,9 @@ typedef enum {
     LINK_GRASP_STATE_NO_PART = 7, ///< closed fully without contact
     LINK_GRASP_STATE_RELEASING = 8, ///< force ramping down before opening
     LINK_GRASP_STATE_FAULT = 9, ///< a fault is latched; motors in their safe state
+    LINK_GRASP_STATE_CALIBRATING = 10, ///< the host drives the PWM for a force calibration (calib_drive)
 } link_grasp_state_t;
-#define LINK_GRASP_STATE_COUNT 10u ///< values defined (count)
+#define LINK_GRASP_STATE_COUNT 11u ///< values defined (count)
 /// True if v is a defined link_grasp_state_t value.
 bool link_grasp_state_valid(uint32_t v);
 
@@ -198,8 +199,8 @@ tfg_err_t link_open_decode(link_open_t *m, const uint8_t *buf, size_t n);
 /// LIMIT_FORCE.
 #define LINK_GRASP_LEN 14u ///< payload length (bytes)
 typedef struct {
-    int32_t force_mN; ///< target grip force (mN, 0..100000)
-    int32_t ceiling_mN; ///< hard force limit for this grasp (mN, 0..100000)
+    int32_t force_mN; ///< target grip force (mN, 0..45000)
+    int32_t ceiling_mN; ///< hard force limit for this grasp (mN, 0..45000)
     uint16_t speed_mm_s; ///< closing speed; 0 = default (mm/s, 0..1000)
     uint32_t width_hint_um; ///< expected object width, slow down before it; 0 = unknown (um, 0..200000)
 } link_grasp_t;
@@ -212,7 +213,7 @@ tfg_err_t link_grasp_decode(link_grasp_t *m, const uint8_t *buf, size_t n);
 /// ceiling).
 #define LINK_SET_FORCE_LEN 4u ///< payload length (bytes)
 typedef struct {
-    int32_t force_mN; ///< new target grip force (mN, 0..100000)
+    int32_t force_mN; ///< new target grip force (mN, 0..45000)
 } link_set_force_t;
 /// Encode *m into buf (cap bytes); *n_out = payload length. LINK_ARG if it does not fit.
 tfg_err_t link_set_force_encode(const link_set_force_t *m, uint8_t *buf, size_t cap, size_t *n_out);
@@ -246,7 +247,7 @@ tfg_err_t link_set_mode_decode(link_set_mode_t *m, const uint8_t *buf, size_t n)
 typedef struct {
     uint32_t width_um; ///< target opening (um, 0..200000)
     uint16_t speed_mm_s; ///< finger speed; 0 = default (mm/s, 0..1000)
-    int32_t ceiling_mN; ///< force limit while moving (mN, 0..100000)
+    int32_t ceiling_mN; ///< force limit while moving (mN, 0..45000)
 } link_move_to_t;
 /// Encode *m into buf (cap bytes); *n_out = payload length. LINK_ARG if it does not fit.
 tfg_err_t link_move_to_encode(const link_move_to_t *m, uint8_t *buf, size_t cap, size_t *n_out);

@@ -162,7 +162,9 @@ static void test_grasp_ceiling_above_hard_ceiling_is_refused(void **state)
     (void)state;
     link_msg_t m = grasp_msg(5000, 60000);
     send_msg(&m);
-    assert_int_equal(last_ack().err, TFG_ERR_LIMIT_FORCE);
+    // The schema bounds the field by the hard ceiling: refused at decode, never reaching the
+    // grasp (the host's encoder refuses it first).
+    assert_int_equal(last_ack().err, TFG_ERR_LINK_FIELD_RANGE);
     assert_int_equal(lsf.n_grasp, 0);
 }
 
@@ -431,8 +433,7 @@ static void test_move_to_ceiling_above_hard_ceiling_is_refused(void **state)
     m.u.move_to.ceiling_mN = LINK_SRV_HARD_CEILING_mN + 1;
     send_msg(&m);
     link_ack_t a = last_ack();
-    assert_int_equal(a.err, TFG_ERR_LIMIT_FORCE);
-    assert_int_equal(a.detail, LINK_SRV_HARD_CEILING_mN);
+    assert_int_equal(a.err, TFG_ERR_LINK_FIELD_RANGE); // the schema's bound, at decode
     assert_int_equal(lsf.n_move, 0);
 }
 

@@ -8,7 +8,7 @@ import pytest
 import tfg.gripper as gripper_mod
 from hil_sim.lockstep_transport import LockstepTransport
 from tfg.gripper import CommandRefused, Gripper, HandshakeError
-from tfg.link.messages import SCHEMA_HASH, Err
+from tfg.link.messages import SCHEMA_HASH
 
 
 def test_handshake_reports_the_device_identity(rig):
@@ -58,10 +58,9 @@ def test_grasp_and_release_change_the_grasp_state_in_telemetry(rig):
 
 
 def test_force_above_the_hard_ceiling_is_refused_and_not_obeyed(gripper):
-    with pytest.raises(CommandRefused) as exc:
+    # The schema bounds force_mN by the hard ceiling: refused before a byte is sent.
+    with pytest.raises(ValueError, match="force_mN = 50000 outside 0..45000 mN"):
         gripper.grasp(50.0)
-    assert exc.value.err == Err.LIMIT_FORCE
-    assert "45 N" in str(exc.value)
     gripper.wait(0.05)
     s = gripper.state()
     assert s.grasp_state == "IDLE" and s.goal_pwm == (0, 0)

@@ -45,12 +45,13 @@ def test_committed_outputs_are_current() -> None:
 
 
 def test_check_names_the_stale_file_in_one_line(tree: Path, capsys) -> None:
-    edit(tree / gen_link.SCHEMA, "max = 100000, doc = \"target grip force\"",
-         "max = 90000, doc = \"target grip force\"")
+    edit(tree / gen_link.SCHEMA, "hard_ceiling_mN = { value = 45000,",
+         "hard_ceiling_mN = { value = 40000,")
     assert gen_link.main(["--check"], root=tree) == 1
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1
     assert "link_msgs.h" in err and "messages.py" in err and "gen_link.py" in err
+    assert "tfg_limits.h" in err  # the limit's C home follows its one source
     assert gen_link.main([], root=tree) == 0
     assert gen_link.main(["--check"], root=tree) == 0
 
@@ -72,10 +73,15 @@ def test_duplicate_error_number_is_refused(tree: Path, capsys) -> None:
     assert "TFG_ERR_LINK_TWIN" in err and "TFG_ERR_LINK_CRC" in err and "121" in err
 
 
+GRASP_FORCE = ('name = "force_mN", type = "i32", unit = "mN", min = 0, max = "hard_ceiling_mN", '
+               'doc = "target grip')
+
+
 @pytest.mark.parametrize("old, new, fragment", [
-    ('name = "force_mN", type = "i32", unit = "mN", min = 0, max = 100000, doc = "target grip',
-     'name = "force", type = "i32", unit = "mN", min = 0, max = 100000, doc = "target grip',
-     "_mN"),
+    (GRASP_FORCE, GRASP_FORCE.replace('"force_mN"', '"force"'), "_mN"),
+    (GRASP_FORCE, GRASP_FORCE.replace("hard_ceiling_mN", "hard_ceilign_mN"),
+     "names no entry of [limits]"),
+    (GRASP_FORCE, GRASP_FORCE.replace("hard_ceiling_mN", "pwm_abs_max"), "is in count"),
     ("id = 0x04", "id = 0x03", "already used"),
     ('{ name = "tokens", type = "i8", max_count = 256,',
      '{ name = "tokens", type = "i8", max_count = 257,', "at most 256"),

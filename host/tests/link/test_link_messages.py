@@ -38,11 +38,11 @@ def test_enums_and_flags_come_back_typed() -> None:
     assert back.finger_vel_um_s == (-5, 7)
     assert [g.name for g in m.GraspState] == ["IDLE", "OPENING", "CLOSING", "CONTACT", "HOLDING",
                                              "SLIP", "PART_LOST", "NO_PART", "RELEASING",
-                                             "FAULT"]
+                                             "FAULT", "CALIBRATING"]
 
 
 @pytest.mark.parametrize("msg, fragment", [
-    (m.Grasp(force_mN=100001), "grasp.force_mN = 100001 outside 0..100000 mN"),
+    (m.Grasp(force_mN=m.HARD_CEILING_mN + 1), "grasp.force_mN = 45001 outside 0..45000 mN"),
     (m.Grasp(force_mN=-1), "outside"),
     (m.Open(width_um=200001), "open.width_um"),
     (m.State(finger_vel_um_s=(1, 2, 3)), "needs 2 values"),
@@ -69,7 +69,7 @@ def test_decode_errors_carry_the_firmware_codes() -> None:
         m.Grasp.decode(ok + b"\0")
     assert e.value.err == m.Err.LINK_PAYLOAD_LONG
     with pytest.raises(LinkError) as e:
-        m.Grasp.decode(struct.pack("<iiHI", 100001, 0, 0, 0))
+        m.Grasp.decode(struct.pack("<iiHI", m.HARD_CEILING_mN + 1, 0, 0, 0))
     assert e.value.err == m.Err.LINK_FIELD_RANGE
     with pytest.raises(LinkError) as e:
         m.TactileChunk.decode(m.TactileChunk(counts=(1, 2)).encode()[:-1])

@@ -14,13 +14,14 @@ import math
 import zlib
 from pathlib import Path
 
+from tfg.link import messages
 from tfg.link.calib_table import CalibTable
 
 SCHEMA = "tfg-calib/1"
 MAX_POINTS = 32
-PWM_FULL_SCALE = 885
-PWM_ABS_MAX = 300
-HARD_CEILING_N = 45.0
+PWM_FULL_SCALE = messages.PWM_FULL_SCALE
+PWM_ABS_MAX = messages.PWM_ABS_MAX
+HARD_CEILING_N = messages.HARD_CEILING_mN / 1000
 FLOOR_MAX_N = 2.0
 SLOPE_MIN_N, SLOPE_MAX_N = 0.100, 0.400  # N per PWM count
 TEMP_MIN_C, TEMP_MAX_C = -20.0, 80.0

@@ -9,6 +9,7 @@ import argparse
 from tfg._sim import require_hil_sim
 from tfg.cli import args as cli_args
 from tfg.cli import output
+from tfg.link.messages import HARD_CEILING_mN, MIN_FORCE_mN
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -55,7 +56,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                       help="object kind (default tomato: a cherry tomato)")
     pick.add_argument("--seed", type=cli_args.SEED, default=1,
                       help="object sample seed (default 1)")
-    pick.add_argument("--force", type=cli_args.number(0.45, 45.0, "N"), default=None,
+    force_N = cli_args.number(MIN_FORCE_mN / 1000, HARD_CEILING_mN / 1000, "N")
+    pick.add_argument("--force", type=force_N, default=None,
                       help="grip force in N (default: middle of the object's window)")
     pick.add_argument("--png", default="out/pick.png", help="plot path (default out/pick.png)")
     pick.add_argument("--json", action="store_true", help="print the report as JSON")

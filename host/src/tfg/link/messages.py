@@ -19,14 +19,29 @@ from tfg.link.codec import F, LinkError, Message, MsgClass, MsgSpec
 
 PROTO_VERSION = 1
 """Protocol version in every frame header and in the handshake."""
-SCHEMA_HASH = 0x4D6ADFCE
+SCHEMA_HASH = 0x887327EC
 """First 4 bytes (little-endian) of SCHEMA_SHA256: the handshake compares it."""
-SCHEMA_SHA256 = "cedf6a4d5b002ae420047d8e8df6c63a107b487fbcb9f089fa79a943e38569de"
+SCHEMA_SHA256 = "ec2773883803c2f48a4c0367e635e996b41aed86ed6115ae9c91e259b83946c2"
 """SHA-256 of the canonical JSON of the schema's wire content (not its doc strings)."""
 MAX_PAYLOAD = 320
 """Longest payload of any frame (bytes)."""
 CHUNK_BYTES = 256
 """Data bytes per chunk of chunked transfers (bytes)."""
+HARD_CEILING_mN = 45000
+"""grip force nothing may exceed: the paper's 45 N (mN)."""
+MIN_FORCE_mN = 450
+"""smallest commandable grip force: the paper's 0.45 N (mN)."""
+PWM_FULL_SCALE = 885
+"""XL430 Goal PWM for 100 % duty (control table) (count)."""
+PWM_ABS_MAX = 300
+"""most PWM any calibration point or calibration drive may use (34 %) (count)."""
+LIMITS: dict[str, int] = {
+    "hard_ceiling_mN": HARD_CEILING_mN,
+    "min_force_mN": MIN_FORCE_mN,
+    "pwm_full_scale": PWM_FULL_SCALE,
+    "pwm_abs_max": PWM_ABS_MAX,
+}
+"""The schema's [limits] by name (raw units: the suffix of the name)."""
 
 
 class Err(IntEnum):
@@ -204,6 +219,8 @@ class GraspState(IntEnum):
     """force ramping down before opening"""
     FAULT = 9
     """a fault is latched; motors in their safe state"""
+    CALIBRATING = 10
+    """the host drives the PWM for a force calibration (calib_drive)"""
 
 
 class Mode(IntEnum):
@@ -364,16 +381,16 @@ class Grasp(Message):
     calibrated ceiling; a target above either is refused with LIMIT_FORCE. (command, to device, ID
     0x03)
 
-    force_mN (mN, 0..100000): target grip force
-    ceiling_mN (mN, 0..100000): hard force limit for this grasp
+    force_mN (mN, 0..45000): target grip force
+    ceiling_mN (mN, 0..45000): hard force limit for this grasp
     speed_mm_s (mm/s, 0..1000): closing speed; 0 = default
     width_hint_um (um, 0..200000): expected object width, slow down before it; 0 = unknown
     """
 
     SPEC: ClassVar[MsgSpec] = MsgSpec(
         0x03, "grasp", MsgClass.COMMAND, (
-            F("force_mN", "i32", lo=0, hi=100000, unit="mN"),
-            F("ceiling_mN", "i32", lo=0, hi=100000, unit="mN"),
+            F("force_mN", "i32", lo=0, hi=45000, unit="mN"),
+            F("ceiling_mN", "i32", lo=0, hi=45000, unit="mN"),
             F("speed_mm_s", "u16", hi=1000, unit="mm/s"),
             F("width_hint_um", "u32", hi=200000, unit="um"),
         ), max_len=14, reply_id=0x40, extensible=False)
@@ -389,12 +406,12 @@ class SetForce(Message):
     """Change the target force of the present grasp (within its ceiling). (command, to device, ID
     0x04)
 
-    force_mN (mN, 0..100000): new target grip force
+    force_mN (mN, 0..45000): new target grip force
     """
 
     SPEC: ClassVar[MsgSpec] = MsgSpec(
         0x04, "set_force", MsgClass.COMMAND, (
-            F("force_mN", "i32", lo=0, hi=100000, unit="mN"),
+            F("force_mN", "i32", lo=0, hi=45000, unit="mN"),
         ), max_len=4, reply_id=0x40, extensible=False)
 
     force_mN: int = 0
@@ -438,14 +455,14 @@ class MoveTo(Message):
 
     width_um (um, 0..200000): target opening
     speed_mm_s (mm/s, 0..1000): finger speed; 0 = default
-    ceiling_mN (mN, 0..100000): force limit while moving
+    ceiling_mN (mN, 0..45000): force limit while moving
     """
 
     SPEC: ClassVar[MsgSpec] = MsgSpec(
         0x07, "move_to", MsgClass.COMMAND, (
             F("width_um", "u32", hi=200000, unit="um"),
             F("speed_mm_s", "u16", hi=1000, unit="mm/s"),
-            F("ceiling_mN", "i32", lo=0, hi=100000, unit="mN"),
+            F("ceiling_mN", "i32", lo=0, hi=45000, unit="mN"),
         ), max_len=10, reply_id=0x40, extensible=False)
 
     width_um: int = 0
@@ -1086,18 +1103,23 @@ __all__ = [
     "Fault",
     "Grasp",
     "GraspState",
+    "HARD_CEILING_mN",
     "Hello",
     "HelloReply",
+    "LIMITS",
     "LinkError",
     "LinkStatus",
     "MAX_PAYLOAD",
     "MESSAGES",
+    "MIN_FORCE_mN",
     "Message",
     "Mode",
     "MoveTo",
     "MsgClass",
     "Open",
     "PROTO_VERSION",
+    "PWM_ABS_MAX",
+    "PWM_FULL_SCALE",
     "Ping",
     "Pong",
     "Reboot",

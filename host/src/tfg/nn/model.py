@@ -41,6 +41,7 @@ from dataclasses import asdict, dataclass, field, fields
 import torch
 from torch import nn
 
+from tfg.link.messages import HARD_CEILING_mN
 from tfg.nn.visual_encoder import VisualEncoder
 
 PROPRIO_NAMES = ("width_um", "force_mN", "velocity_um_s")
@@ -241,7 +242,7 @@ class ForceNet(nn.Module):
         return z * self.norm.force_std_N + self.norm.force_mean_N
 
 
-FULL_SCALE_N = 45.0
+FULL_SCALE_N = HARD_CEILING_mN / 1000
 """Largest grip force of the gripper [N]; the paper's action encoding is relative to it."""
 
 
