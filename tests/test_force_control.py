@@ -149,3 +149,16 @@ def test_host_silence_keeps_the_force_it_had(calib):
     assert all(abs(a - b) <= 1 for a, b in zip(st.pwm, pwm_before, strict=True))
     kinds = [e.kind for e in rig.fw.grip_events()]
     assert "HOST_TIMEOUT" in kinds and "HOST_BACK" in kinds  # mean_force_N talks again
+
+
+def test_opening_runs_at_full_speed_when_no_speed_is_given():
+    # Nothing is touched while opening: from 30 mm to fully open (94 mm) at the fastest
+    # speed (25 mm/s) is under 4 s of simulated time, where 4 mm/s took ~16 s.
+    rig = PlantRig(jaw_width_m=0.030, tactile=False)
+    rig.start()
+    assert rig.fw.release(0, 0) == 0
+    t0 = rig.now_ns
+    wait_state(rig, "OPENING", limit_ms=200)
+    wait_state(rig, "IDLE", limit_ms=8000)
+    assert (rig.now_ns - t0) / 1e9 < 4.0
+    assert rig.fw.grip_status().width_um > 90_000

@@ -62,10 +62,10 @@ static tfg_err_t grasp_clamp_ceiling(grasp_sm_t *sm, int32_t *ceiling_mN)
     return TFG_OK;
 }
 
-static tfg_err_t grasp_clamp_speed(grasp_sm_t *sm, int32_t *speed_um_s)
+static tfg_err_t grasp_clamp_speed(grasp_sm_t *sm, int32_t *speed_um_s, int32_t default_um_s)
 {
     if (*speed_um_s == 0) {
-        *speed_um_s = sm->cfg.speed_default_um_s;
+        *speed_um_s = default_um_s;
         return TFG_OK;
     }
     int32_t lo = GRASP_SPEED_MIN_um_s;
@@ -103,7 +103,7 @@ tfg_err_t grasp_cmd_grasp(grasp_sm_t *sm, uint32_t now_us, int32_t force_mN, int
     }
     tfg_err_t rc = grasp_clamp_ceiling(sm, &ceiling_mN);
     rc = first_err(rc, grasp_clamp_force(sm, &force_mN, ceiling_mN));
-    rc = first_err(rc, grasp_clamp_speed(sm, &speed_um_s));
+    rc = first_err(rc, grasp_clamp_speed(sm, &speed_um_s, sm->cfg.speed_default_um_s));
     if (width_hint_um != 0) {
         rc = first_err(rc, grasp_clamp_width(sm, &width_hint_um));
     }
@@ -149,7 +149,8 @@ tfg_err_t grasp_cmd_release(grasp_sm_t *sm, uint32_t now_us, int32_t width_um, i
         width_um = sm->cfg.width_max_um;
     }
     tfg_err_t rc = grasp_clamp_width(sm, &width_um);
-    rc = first_err(rc, grasp_clamp_speed(sm, &speed_um_s));
+    // Nothing is touched while opening: as fast as the fingers go, unless asked otherwise.
+    rc = first_err(rc, grasp_clamp_speed(sm, &speed_um_s, sm->cfg.speed_max_um_s));
     sm->goal_width_um = width_um;
     sm->speed_um_s = speed_um_s;
     sm->frozen = false;

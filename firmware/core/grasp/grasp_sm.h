@@ -189,7 +189,8 @@ tfg_err_t grasp_cmd_grasp(grasp_sm_t *sm, uint32_t now_us, int32_t force_mN, int
 /// New target force while closing or holding (mN), clamped to the grasp ceiling.
 tfg_err_t grasp_cmd_set_force(grasp_sm_t *sm, uint32_t now_us, int32_t force_mN);
 
-/// Let go: ramp the force to zero, then open to width_um (0 = fully) at speed_um_s (0 = default).
+/// Let go: ramp the force to zero, then open to width_um (0 = fully) at speed_um_s (um/s;
+/// 0 = speed_max_um_s: nothing is touched while opening).
 tfg_err_t grasp_cmd_release(grasp_sm_t *sm, uint32_t now_us, int32_t width_um, int32_t speed_um_s);
 
 /// Stop: no drive, IDLE (an explicit host decision, reported like any transition).

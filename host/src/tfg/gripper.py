@@ -454,7 +454,8 @@ class Gripper:
                 tokens=data[i * msgs.CHUNK_BYTES:(i + 1) * msgs.CHUNK_BYTES]))
 
     def release(self, width_mm: float = 0.0, speed: float = 0.0) -> None:
-        """Let go and open to width_mm (0 = fully) at speed (mm/s, 0 = default)."""
+        """Let go and open to width_mm (0 = fully) at speed (mm/s; 0 = as fast as the fingers go:
+        nothing is touched while opening)."""
         self._command(msgs.Open(_um(width_mm), _int(speed, "speed")))
 
     def stop(self, hold: bool = True) -> None:

@@ -293,6 +293,8 @@ static void test_release_ramps_down_then_opens_then_idles(void **state)
     tick(1u);
     assert_int_equal(cmd.mode, FORCE_CTRL_MOVE);
     assert_int_equal(cmd.width_um, 70000);
+    // Nothing is touched while opening: the default speed is the fastest there is.
+    assert_int_equal(cmd.speed_um_s, cfg.speed_max_um_s);
     fingers(70000, 0, 0);
     tick(1u);
     assert_true(last_state_event(GRASP_OPENING, GRASP_IDLE, GRASP_WHY_ARRIVED, NULL));

@@ -7,11 +7,11 @@ import argparse
 
 from tfg._sim import require_hil_sim
 from tfg.cli import args as cli_args
-from tfg.cli import bench_nn, output, train_cmd
+from tfg.cli import bench_force, bench_nn, output, train_cmd
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    bench = sub.add_parser("bench", help="benchmarks (bus cycle, decoder throughput)",
+    bench = sub.add_parser("bench", help="benchmarks (bus cycle, decoder throughput, force loop)",
                            description="Benchmarks; record their output with the machine.")
     bench_sub = bench.add_subparsers(dest="bench_command", metavar="WHAT", required=True)
     bus = bench_sub.add_parser(
@@ -24,6 +24,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     bus.add_argument("--json", action="store_true", help="print results as JSON")
     bus.set_defaults(run=_run_bus)
     bench_nn.add_parser(bench_sub)
+    bench_force.add_parser(bench_sub)
     train_cmd.add_bench_parser(bench_sub)
     faults = bench_sub.add_parser(
         "bus-faults", help="bus cycles with injected wire faults, checked against the truth",
