@@ -39,14 +39,10 @@ def steady_forces(pwms: list[int], params: GripperParams | None = None) -> list[
     return out
 
 
-def test_default_pulley_radius_gives_the_papers_force_per_count():
-    p = GripperParams()
-    assert p.transmission.pulley_radius_m == pytest.approx(1.5 / (0.2 * 885), rel=0.01)
-    assert p.force_per_pwm_N == pytest.approx(0.2, rel=0.01)
-    assert p.transmission.force_floor_N == pytest.approx(0.45, abs=1e-9)
-
-
 def test_force_on_rigid_block_is_linear_in_pwm_minus_the_friction_floor():
+    # Measured on the plant, not recomputed from its parameters: the paper's 0.2 N per PWM
+    # count and its 0.45 N friction floor are what the pulley radius and the chain's
+    # friction must produce together.
     pwms = [10, 25, 50, 100, 150, 225]
     forces = steady_forces(pwms)
     n = len(pwms)

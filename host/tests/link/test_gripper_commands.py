@@ -85,8 +85,16 @@ def test_move_to_is_refused_in_force_mode_with_a_readable_reason(g):
     assert "FORCE mode" in str(exc.value)
 
 
-def test_clear_faults_with_no_fault_present_is_accepted(g):
-    g.clear_faults()
+def test_clear_faults_with_no_fault_present_is_accepted_and_changes_nothing(g):
+    before = g.state()
+    assert before.fault_flags == 0
+    g.clear_faults()  # a refusal raises CommandRefused
+    g.wait(0.05)
+    after = g.state()
+    assert after.fault_flags == 0
+    assert after.grasp_state == before.grasp_state
+    # The device applied it: its last applied command is this one, not an earlier one.
+    assert after.last_cmd_seq != before.last_cmd_seq
 
 
 def test_reboot_opens_the_grip_then_asks_the_port_to_restart(rig, g):

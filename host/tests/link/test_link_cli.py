@@ -61,12 +61,18 @@ def test_calib_push_refused_by_host_or_firmware_is_one_line_exit_2(vg, tmp_path,
     assert "CAL_UNIT" in line and "b.json" in line
 
 
-def test_python_record_matches_the_simulators_mirror():
-    from tfg.link.calib_table import CalibTable
+def test_the_record_tfg_encodes_is_the_one_the_firmware_stores():
+    from hil_sim.grip_lockstep import GripFirmware
 
     doc = json.loads((ROOT / "calib/default_reference.json").read_text())
-    assert encode_record(doc) == CalibTable.from_doc(doc).encode()
-    assert decode_record(encode_record(doc))["table"] == [
+    rec = encode_record(doc)
+    fw = GripFirmware()
+    # Back to the built-in table first: a unit's own calibration (another test may have
+    # stored one) is only ever replaced by one for the same unit, and this one is generic.
+    assert fw.calib_erase() == 0
+    assert fw.calib_put(rec) == 0  # the firmware's own checks accept tfg's layout
+    assert fw.calib_get() == rec  # and it keeps it byte for byte
+    assert decode_record(rec)["table"] == [
         {"pwm_counts": p["pwm_counts"], "force_N": round(p["force_N"] * 1000) / 1000}
         for p in doc["table"]
     ]
