@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 from hil_sim.lockstep import Firmware, FirmwareNotBuilt
 from tfg.link.calib_table import CALIB_RECORD_BYTES
+from tfg.link.messages import GraspState
 
 GRIP_ABI_VERSION = 1
 N_FINGERS = 2
@@ -25,10 +26,8 @@ HARD_CEILING_mN = 45_000
 FORCE_MIN_mN = 450
 PWM_ABS_MAX = 300
 
-STATE_NAMES = {
-    0: "IDLE", 1: "OPENING", 2: "CLOSING", 3: "CONTACT", 4: "HOLDING", 5: "SLIP",
-    6: "PART_LOST", 7: "NO_PART", 8: "RELEASING", 9: "FAULT", 10: "CALIBRATING",
-}
+#: The grasp states by number: the link schema's enum, which grasp_sm.h is tied to.
+STATE_NAMES = {s.value: s.name for s in GraspState}
 EVENT_NAMES = {1: "STATE", 2: "LIMIT", 3: "REFUSED", 4: "HOST_TIMEOUT", 5: "HOST_BACK", 6: "CALIB"}
 WHY_NAMES = {
     0: "", 1: "COMMAND", 2: "STALL", 3: "TACTILE", 4: "SETTLED", 5: "MOTION", 6: "MIN_WIDTH",

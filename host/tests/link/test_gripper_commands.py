@@ -121,3 +121,15 @@ def test_binary_unit_id_is_shown_as_hex_and_ascii_serials_as_text():
     uid = bytes([0x32, 0x00, 0x1F, 0x00, 0x0B, 0x47, 0x33, 0x30, 0x36, 0x35, 0x38, 0x31])
     assert _serial_text(uid) == "32001F000B47333036353831"
     assert _serial_text(b"TFG-SIM-0001") == "TFG-SIM-0001"
+
+
+def test_a_calibration_drive_is_reported_as_calibrating_not_idle(g):
+    # The grasp state machine was CALIBRATING all along; the link's enum did not carry it,
+    # so telemetry said IDLE while the host drove the motors.
+    assert g.state().grasp_state == "IDLE"
+    g.calib_drive(20, 20)
+    g.wait(0.05)
+    assert g.state().grasp_state == "CALIBRATING"
+    g.stop()
+    g.wait(0.05)
+    assert g.state().grasp_state != "CALIBRATING"

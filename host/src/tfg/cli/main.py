@@ -24,6 +24,7 @@ from tfg.cli import (
     sim_cmd,
     tactile_cmd,
     train_cmd,
+    verbs_cmd,
 )
 
 
@@ -54,6 +55,7 @@ def build_parser() -> argparse.ArgumentParser:
     calib_cmd.add_parser(sub)
     device_cmd.add_parser(sub)
     move_cmd.add_parser(sub)  # tfg move (position mode)
+    verbs_cmd.add_parser(sub)  # tfg stop, set-force, mode, clear-faults, reboot
     link_cmds.add_parsers(sub)  # devices, monitor, flash, calib push/pull, bench link
     return parser
 
