@@ -301,10 +301,14 @@ tfg_err_t grip_app_adapt_force(int32_t force_mN)
 
 tfg_err_t grip_app_release(uint32_t now_us, int32_t width_um, int32_t speed_um_s)
 {
-    if (grip_g.mode != GRIP_MODE_FORCE) {
-        return TFG_ERR_GRASP_MODE;
+    grip_app_t *g = &grip_g;
+    // Letting go is never refused: in position mode (a move pressing on a part, or done) the
+    // move ends and the gripper is back in force mode, opening.
+    if (g->mode != GRIP_MODE_FORCE) {
+        pos_ctrl_halt(&g->pos);
+        g->mode = GRIP_MODE_FORCE;
     }
-    return grasp_cmd_release(&grip_g.sm, now_us, width_um, speed_um_s);
+    return grasp_cmd_release(&g->sm, now_us, width_um, speed_um_s);
 }
 
 tfg_err_t grip_app_stop(uint32_t now_us)

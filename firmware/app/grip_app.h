@@ -103,7 +103,8 @@ tfg_err_t grip_app_set_force(uint32_t now_us, int32_t force_mN);
 /// (nothing changes) unless in a force state (grasp_is_force_state) and not frozen (host lost,
 /// fault); clamped to [FORCE_MIN_mN, grasp ceiling <= 45 N] (TFG_ERR_LIMIT_FORCE[_FLOOR]).
 tfg_err_t grip_app_adapt_force(int32_t force_mN);
-/// Release and open to width_um (0 = fully) at speed_um_s (0 = default).
+/// Release and open to width_um (0 = fully) at speed_um_s (um/s, 0 = fastest); never refused
+/// for the mode: a position move ends and the gripper is back in force mode.
 tfg_err_t grip_app_release(uint32_t now_us, int32_t width_um, int32_t speed_um_s);
 /// Stop all drive.
 tfg_err_t grip_app_stop(uint32_t now_us);

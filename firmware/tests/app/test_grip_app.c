@@ -288,6 +288,30 @@ static void test_an_excessive_grasp_never_leaves_more_than_the_45_N_pwm(void **s
     assert_true(fake_goal[0] >= pwm45 - 1);
 }
 
+static void test_release_in_position_mode_ends_the_move_and_opens(void **state)
+{
+    (void)state;
+    grip_app_init(now, 1000u);
+    cycle(3000);
+    assert_int_equal(grip_app_set_mode(now, GRIP_MODE_POSITION), TFG_OK);
+    assert_int_equal(grip_app_move_to(now, 10000, 800, 2000), TFG_OK);
+    for (unsigned i = 0u; i < 50u; i++) {
+        cycle(3000);
+        grip_app_host_alive(now);
+    }
+    // Letting go is never refused: back in force mode, releasing, then opening.
+    assert_int_equal(grip_app_release(now, 0, 0), TFG_OK);
+    grip_pos_status_t ps;
+    grip_app_pos_status(&ps);
+    assert_int_equal(ps.mode, GRIP_MODE_FORCE);
+    cycle(3000);
+    cycle(3000);
+    grip_status_t st;
+    grip_app_status(&st);
+    assert_true(st.state == GRASP_RELEASING || st.state == GRASP_OPENING);
+    assert_true(fake_goal[0] <= 0 && fake_goal[1] <= 0); // nothing closes any more
+}
+
 static void test_ticks_follow_bus_cycles_with_a_fallback(void **state)
 {
     (void)state;
@@ -341,7 +365,6 @@ static void test_position_mode_refuses_force_commands_and_reports_a_blocked_move
     assert_int_equal(grip_app_set_mode(now, 7u), TFG_ERR_GRASP_ARG);
     assert_int_equal(grip_app_set_mode(now, GRIP_MODE_POSITION), TFG_OK);
     assert_int_equal(grip_app_grasp(now, 5000, 0, 0, 0), TFG_ERR_GRASP_MODE);
-    assert_int_equal(grip_app_release(now, 0, 0), TFG_ERR_GRASP_MODE);
     assert_int_equal(grip_app_move_to(now, 10000, 800, 2000), TFG_OK);
     // 0.8 mm/s (under the 2 N limit): blocked after ~1.35 s, pressing again from ~1.65 s
     for (unsigned i = 0u; i < 2500u; i++) {
@@ -453,6 +476,7 @@ int main(void)
         T(test_put_that_cannot_be_stored_is_not_activated),
         T(test_calibration_is_refused_while_squeezing),
         T(test_an_excessive_grasp_never_leaves_more_than_the_45_N_pwm),
+        T(test_release_in_position_mode_ends_the_move_and_opens),
         T(test_ticks_follow_bus_cycles_with_a_fallback),
         T(test_stale_feedback_turns_into_a_fault),
         T(test_configuration_changes_only_while_idle),

@@ -70,3 +70,13 @@ def test_reboot_restarts_the_firmware_and_the_gripper_answers_again(vg, capsys):
     assert "restarting the firmware" in capsys.readouterr().out
     assert tfg(["info", "--port", vg.link, "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["unit_serial"] == "TFG-SIM-0001"
+
+
+def test_open_after_a_move_is_never_refused(vg, capsys):
+    assert tfg(["move", "60", "--port", vg.link]) == 0
+    capsys.readouterr()
+    assert _state(vg.link).mode == "POSITION"
+    assert tfg(["open", "--port", vg.link, "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["state"]["mode"] == "FORCE"
+    assert out["state"]["width_mm"] > 90.0
