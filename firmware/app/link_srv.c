@@ -63,7 +63,15 @@ static void ack_result(link_srv_t *s, uint8_t id, uint16_t seq, tfg_err_t rc, ui
         ack(s, id, seq, TFG_OK, (int32_t)rc, now_us);
     } else {
         s->st.refused++;
-        ack(s, id, seq, rc, 0, now_us);
+        // A command of another mode is refused naming the mode the gripper is in.
+        int32_t detail = 0;
+        if (rc == TFG_ERR_GRASP_MODE) {
+            link_state_t st;
+            memset(&st, 0, sizeof(st));
+            s->ops->sample(&st);
+            detail = st.mode;
+        }
+        ack(s, id, seq, rc, detail, now_us);
     }
 }
 

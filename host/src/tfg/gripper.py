@@ -77,7 +77,8 @@ def _explain(err: int, detail: int) -> str:
     if err == Err.GRASP_NOT_READY:
         return " (servos not running yet)"
     if err == Err.GRASP_MODE:
-        return f" (not in this control mode: the gripper is in {_mode_name(detail)} mode)"
+        return (f" (not in this control mode: the gripper is in {_mode_name(detail)} mode; "
+                "`tfg mode force` or `tfg mode position` switches)")
     if err == Err.LINK_UNSUPPORTED:
         return " (not offered by this firmware build)"
     if err in (Err.NN_ARG, Err.NN_ARENA, Err.NN_SCHEMA, Err.NN_MODEL_HASH):

@@ -80,3 +80,11 @@ def test_open_after_a_move_is_never_refused(vg, capsys):
     out = json.loads(capsys.readouterr().out)
     assert out["state"]["mode"] == "FORCE"
     assert out["state"]["width_mm"] > 90.0
+
+
+def test_grip_in_position_mode_is_refused_naming_the_true_mode_and_the_way_out(vg, capsys):
+    assert tfg(["mode", "position", "--port", vg.link]) == 0
+    capsys.readouterr()
+    assert tfg(["grip", "--port", vg.link, "--force", "2"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "in POSITION mode" in err[0] and "tfg mode force" in err[0], err

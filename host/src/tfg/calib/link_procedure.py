@@ -210,7 +210,7 @@ def run_link(
     if st.mode != "FORCE" or st.grasp_state != "IDLE":
         raise RuntimeError(
             f"the gripper is {st.grasp_state} in {st.mode} mode: release it "
-            "and set force mode (`tfg device mode force`) first"
+            "and set force mode (`tfg mode force`) first"
         )
     raw: list[tuple[int, float]] = []
     try:
