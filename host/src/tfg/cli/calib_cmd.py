@@ -39,7 +39,8 @@ def pwm_list(text: str) -> tuple[int, ...]:
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    cal = sub.add_parser("calib", help="force calibration: measure, show, default",
+    cal = sub.add_parser("calib",
+                         help="force calibration: measure, show, default, thermal, push, pull",
                          description="Per-unit force calibration (PWM -> grip force).")
     csub = cal.add_subparsers(dest="calib_command", metavar="WHAT", required=True)
     f = csub.add_parser("force", help="measure the force map of a unit and store it",

@@ -14,7 +14,7 @@ _PORT_HINT = "is the U2D2 plugged in? `tfg sim servos` serves simulated ones"
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    servo = sub.add_parser("servo", help="direct Dynamixel access: scan, ping",
+    servo = sub.add_parser("servo", help="direct Dynamixel access: scan, ping, read, write, dump",
                            description="Direct Dynamixel Protocol 2.0 access through a USB "
                                        "adapter (U2D2) or a simulated pty (`tfg sim servos`).")
     servo_sub = servo.add_subparsers(dest="servo_command", metavar="WHAT", required=True)

@@ -59,7 +59,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "quantize", help="int8 post-training quantization (+ optional QAT) of a checkpoint",
         description="Calibrate on a draw of the data the checkpoint was trained on "
                     "(synthetic or hil_sim demonstrations, from its config.json), quantize to "
-                    "int8 (design/int8.md), run the integer reference over held-out data and "
+                    "int8 (the arithmetic of firmware/core/nn/nn_fixed.h), run the integer "
+                    "reference over held-out data and "
                     "report float vs int8 force error. Writes quantized.json beside the "
                     "checkpoint. --qat-epochs fine-tunes on the training draw of that same "
                     "data set first.")
