@@ -56,6 +56,7 @@ test-python:
 gen-check:
 	$(VPY) firmware/tools/gen_control_table.py --check
 	$(VPY) firmware/tools/gen_link.py --check
+	$(VPY) firmware/tools/gen_fw_structs.py --check
 
 lint: gen-check
 	$(VENV)/bin/ruff check host hil_sim tests firmware/tools

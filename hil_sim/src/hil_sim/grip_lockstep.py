@@ -16,9 +16,10 @@ from __future__ import annotations
 import ctypes
 from dataclasses import dataclass
 
+from hil_sim import fw_structs
 from hil_sim.lockstep import Firmware, FirmwareNotBuilt
 from tfg.link.calib_table import CALIB_RECORD_BYTES
-from tfg.link.messages import GraspState
+from tfg.link.messages import Err, GraspState
 
 GRIP_ABI_VERSION = 1
 N_FINGERS = 2
@@ -38,89 +39,29 @@ THERMAL_MODES = {"none": 0, "sensor": 1, "model": 2}
 CALIB_SOURCES = {0: "default", 1: "stored", 2: "host"}
 FLAG_READY, FLAG_HOST_LOST, FLAG_FROZEN = 1, 2, 4
 
-# tfg_err_t values this module names (firmware/core/tfg_err.h).
-ERR = {
-    "OK": 0, "DEV_ALERT": 210, "GRIP_FEEDBACK": 220, "GRIP_HOST_TIMEOUT": 221,
-    "LIMIT_FORCE": 300, "LIMIT_FORCE_FLOOR": 301, "LIMIT_WIDTH": 302, "LIMIT_SPEED": 303,
-    "LIMIT_PWM": 304, "CAL_VERSION": 500, "CAL_UNIT": 501, "CAL_NOT_MONOTONE": 502,
-    "CAL_RANGE": 503, "CAL_CORRUPT": 504, "CAL_MISSING": 505, "NVM_IO": 506,
-    "GRASP_STATE": 520, "GRASP_NOT_READY": 521, "GRASP_ARG": 522,
-}
+# tfg_err_t by name and number: the link's Err, generated from firmware/core/tfg_err.h.
+ERR = {e.name: e.value for e in Err}
 ERR_NAMES = {v: k for k, v in ERR.items()}
 
 _i32, _u32, _i16, _u16, _u8, _f32 = (ctypes.c_int32, ctypes.c_uint32, ctypes.c_int16,
                                      ctypes.c_uint16, ctypes.c_uint8, ctypes.c_float)
 
 
-def _fields(spec: str) -> list[tuple[str, type]]:
-    """ctypes fields from "name:type name:type ..." (types: i32 u32 bool)."""
-    kinds = {"i32": ctypes.c_int32, "u32": ctypes.c_uint32, "bool": ctypes.c_bool}
-    return [(name, kinds[kind]) for name, kind in (item.split(":") for item in spec.split())]
+# The structs crossing the ABI are generated from the C headers (fw_structs.py, by
+# firmware/tools/gen_fw_structs.py); the classes here only add what Python wants of them.
+ForceCtrlCfg = fw_structs.ForceCtrlCfg
+GraspCfg = fw_structs.GraspCfg
+ThermalCfg = fw_structs.ThermalCfg
+GripAppCfg = fw_structs.GripAppCfg
+GraspEventC = fw_structs.GraspEventC
 
 
-class ForceCtrlCfg(ctypes.Structure):
-    """force_ctrl_cfg_t (firmware/core/force/force_ctrl.h), same order."""
-
-    _fields_ = _fields("""
-        slew_mN_per_ms:i32 width_min_um:i32 width_max_um:i32 limit_zone_um:i32
-        centre_deadband_um:i32 centre_gain_q8_per_mm:i32 centre_max_q8:i32 move_centre_per_s:i32
-        speed_per_count_um_s:i32 free_load_permille:i32 squeeze_ff_permille:i32
-        vel_gain_q8_per_mm_s:i32 pos_gain_per_s:i32 width_tol_um:i32 stall_speed_um_s:i32
-        tempco_ppm_per_K:i32 dither:bool""")
-
-
-class GraspCfg(ctypes.Structure):
-    """grasp_cfg_t (firmware/core/grasp/grasp_sm.h), same order."""
-
-    _fields_ = _fields("""
-        speed_default_um_s:i32 speed_max_um_s:i32 approach_speed_um_s:i32 approach_zone_um:i32
-        approach_force_mN:i32 contact_drop_permille:i32 contact_drop_min_um_s:i32
-        contact_force_permille:i32 contact_min_mN:i32 contact_cruise_us:u32 contact_time_us:u32
-        start_grace_us:u32 contact_relax_us:u32 contact_relax_full_mN:i32 settle_time_us:u32
-        slip_shift_um:i32 slip_width_um:i32 slip_quiet_us:u32 part_lost_um:i32
-        open_blocked_us:u32 width_min_um:i32 width_max_um:i32 width_tol_um:i32
-        rest_speed_um_s:i32 host_timeout_us:u32 fault_clear_us:u32""")
-
-
-class ThermalCfg(ctypes.Structure):
-    _fields_ = [
-        ("supply_V", _f32), ("resistance_ohm", _f32), ("resistance_ref_C", _f32),
-        ("tempco_per_K", _f32), ("no_load_speed_rpm", _f32), ("c_winding_J_per_K", _f32),
-        ("c_housing_J_per_K", _f32), ("r_wh_K_per_W", _f32), ("r_ha_K_per_W", _f32),
-        ("sensor_tau_s", _f32), ("step_us", _u32),
-    ]
-
-
-class GripAppCfg(ctypes.Structure):
-    _fields_ = [
-        ("ctrl", ForceCtrlCfg), ("grasp", GraspCfg), ("thermal", ThermalCfg),
-        ("thermal_mode", _u8), ("fb_timeout_us", _u32), ("fallback_period_us", _u32),
-    ]
-
-
-class GripStatus(ctypes.Structure):
-    _fields_ = [
-        ("t_us", _u32), ("ticks", _u32), ("state", _u8), ("thermal_mode", _u8),
-        ("calib_source", _u8), ("flags", _u8), ("calib_err", _u16), ("limits", _u16),
-        ("unit_id", _u32), ("calib_id", _u32), ("target_mN", _i32), ("ceiling_mN", _i32),
-        ("setpoint_mN", _i32), ("force_est_mN", _i32), ("force_pwm_mN", _i32 * N_FINGERS),
-        ("force_load_mN", _i32 * N_FINGERS), ("width_um", _i32),
-        ("travel_um", _i32 * N_FINGERS), ("speed_um_s", _i32 * N_FINGERS),
-        ("pwm", _i16 * N_FINGERS), ("comp_temp_dC", _i16 * N_FINGERS),
-        ("model_winding_dC", _i16 * N_FINGERS), ("model_housing_dC", _i16 * N_FINGERS),
-        ("sensor_C", _u8 * N_FINGERS), ("reserved", _u16), ("events_dropped", _u32),
-    ]
+class GripStatus(fw_structs.GripStatus):
+    """grip_status_t, with its state by name."""
 
     @property
     def state_name(self) -> str:
         return STATE_NAMES.get(self.state, "?")
-
-
-class GraspEventC(ctypes.Structure):
-    _fields_ = [
-        ("t_us", _u32), ("type", _u8), ("from_", _u8), ("to", _u8), ("why", _u8),
-        ("code", _u16), ("reserved", _u16), ("value", _i32),
-    ]
 
 
 @dataclass(frozen=True)
@@ -233,7 +174,8 @@ class GripFirmware(Firmware):
         ev = GraspEventC()
         while self._lib.tfg_fw_grip_pop_event(ctypes.byref(ev)):
             out.append(GraspEvent(ev.t_us, EVENT_NAMES.get(ev.type, str(ev.type)),
-                                  STATE_NAMES.get(ev.from_, "?"), STATE_NAMES.get(ev.to, "?"),
+                                  STATE_NAMES.get(getattr(ev, "from"), "?"),
+                                  STATE_NAMES.get(ev.to, "?"),
                                   WHY_NAMES.get(ev.why, str(ev.why)), ev.code, ev.value))
         return out
 

@@ -13,6 +13,8 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
+from hil_sim import fw_structs
+
 ABI_VERSION = 2
 N_SERVOS = 2
 LIB_ENV = "TFG_FW_LIB"
@@ -23,51 +25,17 @@ class FirmwareNotBuilt(RuntimeError):
     """The lockstep library is missing or of another ABI version."""
 
 
-class BusAppCfg(ctypes.Structure):
-    _fields_ = [
-        ("run_baud_bps", ctypes.c_uint32),
-        ("ids", ctypes.c_uint8 * N_SERVOS),
-        ("mirrored_index", ctypes.c_uint8),
-        ("cycle_period_us", ctypes.c_uint16),
-        ("watchdog_20ms", ctypes.c_uint8),
-        ("max_retries", ctypes.c_uint8),
-    ]
+# Generated from firmware/app/bus_app.h (fw_structs.py, firmware/tools/gen_fw_structs.py).
+BusAppCfg = fw_structs.BusAppCfg
+BusFeedback = fw_structs.BusFeedback
+BusEvent = fw_structs.BusEvent
 
 
-class BusFeedback(ctypes.Structure):
-    _fields_ = [
-        ("valid", ctypes.c_bool),
-        ("t_us", ctypes.c_uint32),
-        ("present_pwm", ctypes.c_int16),
-        ("present_load", ctypes.c_int16),
-        ("present_velocity", ctypes.c_int32),
-        ("present_position", ctypes.c_int32),
-        ("present_temp_C", ctypes.c_uint8),
-        ("hw_error_status", ctypes.c_uint8),
-    ]
-
-
-class BusStats(ctypes.Structure):
-    _fields_ = [
-        (name, ctypes.c_uint32)
-        for name in (
-            "cycles", "cycles_ok", "cycles_failed", "overruns", "retries", "rx_errors",
-            "timeouts", "alerts", "recoveries", "last_cycle_us", "max_cycle_us", "dev_errors",
-        )
-    ]
+class BusStats(fw_structs.BusStats):
+    """bus_stats_t, as a dict too."""
 
     def as_dict(self) -> dict[str, int]:
         return {name: getattr(self, name) for name, _ in self._fields_}
-
-
-class BusEvent(ctypes.Structure):
-    _fields_ = [
-        ("t_us", ctypes.c_uint32),
-        ("type", ctypes.c_uint8),
-        ("id", ctypes.c_uint8),
-        ("code", ctypes.c_uint16),
-        ("value", ctypes.c_uint32),
-    ]
 
 
 EVENT_NAMES = {
