@@ -62,3 +62,9 @@ def test_the_mirrors_have_the_libraries_sizes(firmware_lib):
     for which, cls in enumerate((fw_structs.GripStatus, fw_structs.GripAppCfg,
                                  fw_structs.GraspEventC)):
         assert lib.tfg_fw_grip_sizeof(which) == ctypes.sizeof(cls)
+
+
+def test_two_dimensional_arrays_and_derived_sizes_are_mirrored():
+    # uint16_t raw[TACT_N_PADS][TACT_MAX_TAXELS_PER_PAD], the size a product of two #defines.
+    text = (ROOT / gen_fw_structs.OUT).read_text()
+    assert "('raw', (ctypes.c_uint16 * 512) * 2)," in text

@@ -37,10 +37,23 @@ STRUCTS = (
     ("firmware/app/bus_app.h", "bus_feedback_t", "BusFeedback"),
     ("firmware/app/bus_app.h", "bus_stats_t", "BusStats"),
     ("firmware/app/bus_app.h", "bus_event_t", "BusEvent"),
+    ("firmware/core/tactile/tact_cfg.h", "tact_scan_cfg_t", "TactScanCfg"),
+    ("firmware/core/tactile/tact_cfg.h", "tact_steps_t", "TactSteps"),
+    ("firmware/core/tactile/tact_cfg.h", "tact_proc_cfg_t", "TactProcCfg"),
+    ("firmware/app/tactile_app.h", "tactile_app_cfg_t", "TactileAppCfg"),
+    ("firmware/core/tactile/tact_scan.h", "tact_frame_t", "TactFrame"),
+    ("firmware/core/tactile/tact_feat.h", "tact_pad_features_t", "TactFeatures"),
+    ("firmware/core/tactile/tact_event.h", "tact_event_t", "TactEvent"),
+    ("firmware/core/tactile/tact_fault.h", "tact_pad_faults_t", "TactFaults"),
+    ("firmware/core/tactile/tact_scan.h", "tact_scan_stats_t", "TactScanStats"),
+    ("firmware/ports/host/tfg_fw_tactile.h", "tfg_fw_tact_record_t", "TactRecord"),
+    ("firmware/app/tactile_bridge.h", "tactile_bridge_stats_t", "TactileBridgeStats"),
+    ("firmware/app/force_net_app.h", "force_net_app_stats_t", "ForceNetStats"),
+    ("firmware/app/force_net_app.h", "force_net_app_cfg_t", "ForceNetCfg"),
 )
 #: Headers whose #defines array sizes may use (besides the struct's own header).
 CONSTANT_HEADERS = ("firmware/core/force/force_calib.h", "firmware/core/tfg_limits.h",
-                    "firmware/app/bus_app.h")
+                    "firmware/app/bus_app.h", "firmware/core/tactile/tact_cfg.h")
 
 CTYPES = {
     "bool": "ctypes.c_bool", "float": "ctypes.c_float", "char": "ctypes.c_char",
@@ -53,7 +66,7 @@ _STRUCT = re.compile(r"typedef struct(?:\s+\w+)?\s*\{(?P<body>.*?)\}\s*(?P<name>
 _FIELD = re.compile(r"^\s*(?:const\s+)?(?P<type>\w+)\s+(?P<names>[^;]+);")
 _DEFINE = re.compile(r"^#define\s+(?P<name>\w+)\s+\(?(?P<value>\d+)u?\)?\s*(?:///.*|//.*)?$",
                      re.M)
-_DECL = re.compile(r"^(?P<name>\w+)(?:\s*\[\s*(?P<dim>\w+)\s*\])?$")
+_DECL = re.compile(r"^(?P<name>\w+)(?P<dims>(?:\s*\[\s*\w+\s*\])*)$")
 
 
 class GenError(ValueError):
@@ -61,15 +74,40 @@ class GenError(ValueError):
 
 
 def _constants(root: Path, headers) -> dict[str, int]:
+    """The integer #defines of headers: numbers (2u), other names, and products or sums of
+    them in parentheses ((TACT_MAX_ROWS * TACT_MAX_COLS))."""
+    raw: dict[str, str] = {}
+    for h in headers:
+        for m in re.finditer(r"^#define\s+(\w+)\s+([^/\n]+?)\s*(?://.*)?$",
+                             (root / h).read_text(encoding="utf-8"), re.M):
+            raw.setdefault(m[1], m[2])
     out: dict[str, int] = {}
-    for h in headers:
-        for m in _DEFINE.finditer((root / h).read_text(encoding="utf-8")):
-            out[m["name"]] = int(m["value"])
-    # One level of aliasing (#define FORCE_X TFG_LIMIT_X) is common; resolve it.
-    for h in headers:
-        for m in re.finditer(r"^#define\s+(\w+)\s+(\w+)\b", (root / h).read_text(), re.M):
-            if m[2] in out and m[1] not in out:
-                out[m[1]] = out[m[2]]
+
+    def value(name: str, depth: int = 0) -> int | None:
+        if name in out:
+            return out[name]
+        expr = raw.get(name)
+        if expr is None or depth > 8:
+            return None
+        tokens = re.findall(r"\d+u?|\w+|[()*+-]", expr)
+        if "".join(tokens) != expr.replace(" ", ""):
+            return None  # something this reader does not evaluate (casts, shifts)
+        parts = []
+        for t in tokens:
+            if re.fullmatch(r"\d+u?", t):
+                parts.append(t.rstrip("u"))
+            elif re.fullmatch(r"\w+", t):
+                v = value(t, depth + 1)
+                if v is None:
+                    return None
+                parts.append(str(v))
+            else:
+                parts.append(t)
+        out[name] = int(eval("".join(parts), {"__builtins__": {}}))  # digits and * + - ( )
+        return out[name]
+
+    for name in raw:
+        value(name)
     return out
 
 
@@ -90,14 +128,14 @@ def _fields(body: str, known: dict[str, str], consts: dict[str, int], where: str
             d = _DECL.match(decl)
             if d is None:
                 raise GenError(f"{where}: cannot read the declarator {decl!r}")
-            dim = d["dim"]
-            if dim is None:
-                yield d["name"], ctype
-                continue
-            n = int(dim) if dim.isdigit() else consts.get(dim)
-            if n is None:
-                raise GenError(f"{where}: array size {dim} is not a #define this tool reads")
-            yield d["name"], f"{ctype} * {n}"
+            dims = re.findall(r"\[\s*(\w+)\s*\]", d["dims"])
+            t = ctype
+            for dim in reversed(dims):  # a[P][N] is P arrays of N
+                n = int(dim) if dim.isdigit() else consts.get(dim)
+                if n is None:
+                    raise GenError(f"{where}: array size {dim} is not a #define this tool reads")
+                t = f"({t} * {n})" if "*" in t else f"{t} * {n}"
+            yield d["name"], t
 
 
 def render(root: Path = ROOT) -> str:

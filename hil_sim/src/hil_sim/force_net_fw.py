@@ -12,31 +12,20 @@ import ctypes
 
 import numpy as np
 
+from hil_sim import fw_structs
 from hil_sim.lockstep import Firmware, FirmwareNotBuilt
 
 FLAGS = {"ENABLED": 1, "TOKENS_STALE": 2, "NO_TACTILE": 4, "MODEL_BAD": 8, "ADAPTING": 16}
 
 
-class ForceNetStats(ctypes.Structure):
-    """force_net_app_stats_t, same order."""
-
-    _fields_ = [(name, ctypes.c_uint32) for name in (
-        "inferences", "overruns", "not_ready", "input_saturated", "layer_saturated",
-        "applied", "clamped", "tokens_accepted", "tokens_refused", "errors")] + [
-        ("last_err", ctypes.c_uint16), ("token_frame_id", ctypes.c_uint16),
-        ("token_t_us", ctypes.c_uint32), ("last_t_us", ctypes.c_uint32),
-        ("last_out_mN", ctypes.c_int32), ("last_applied_mN", ctypes.c_int32),
-        ("base_mN", ctypes.c_int32), ("flags", ctypes.c_uint8)]
+class ForceNetStats(fw_structs.ForceNetStats):
+    """force_net_app_stats_t (generated: hil_sim/fw_structs.py), as a dict too."""
 
     def as_dict(self) -> dict:
         return {name: getattr(self, name) for name, _ in self._fields_}
 
 
-class ForceNetCfg(ctypes.Structure):
-    """force_net_app_cfg_t, same order (us)."""
-
-    _fields_ = [("period_us", ctypes.c_uint32), ("token_stale_us", ctypes.c_uint32),
-                ("tactile_stale_us", ctypes.c_uint32)]
+ForceNetCfg = fw_structs.ForceNetCfg
 
 
 class ForceNetApp:

@@ -202,3 +202,212 @@ class BusEvent(ctypes.Structure):
         ('code', ctypes.c_uint16),
         ('value', ctypes.c_uint32),
     ]
+
+
+class TactScanCfg(ctypes.Structure):
+    """tact_scan_cfg_t (firmware/core/tactile/tact_cfg.h)."""
+
+    _fields_ = [
+        ('rows', ctypes.c_uint8),
+        ('cols', ctypes.c_uint8),
+        ('col_drive', ctypes.c_uint8),
+        ('row_mux_offset', ctypes.c_uint8),
+        ('settle_col_us', ctypes.c_uint16),
+        ('settle_row_us', ctypes.c_uint16),
+        ('frame_period_us', ctypes.c_uint32),
+        ('burst_timeout_us', ctypes.c_uint32),
+    ]
+
+
+class TactSteps(ctypes.Structure):
+    """tact_steps_t (firmware/core/tactile/tact_cfg.h)."""
+
+    _fields_ = [
+        ('xtalk', ctypes.c_bool),
+        ('baseline', ctypes.c_bool),
+        ('gain', ctypes.c_bool),
+        ('track', ctypes.c_bool),
+        ('faults', ctypes.c_bool),
+        ('mask_faulty', ctypes.c_bool),
+        ('events', ctypes.c_bool),
+    ]
+
+
+class TactProcCfg(ctypes.Structure):
+    """tact_proc_cfg_t (firmware/core/tactile/tact_cfg.h)."""
+
+    _fields_ = [
+        ('steps', TactSteps),
+        ('adc_offset_counts', ctypes.c_uint16),
+        ('full_scale_counts', ctypes.c_uint16),
+        ('xtalk_iterations', ctypes.c_uint8),
+        ('baseline_n', ctypes.c_uint8),
+        ('track_shift', ctypes.c_uint8),
+        ('noise_counts', ctypes.c_uint16),
+        ('contact_counts', ctypes.c_uint16),
+        ('onset_total_counts', ctypes.c_uint16),
+        ('release_total_counts', ctypes.c_uint16),
+        ('onset_min_area', ctypes.c_uint8),
+        ('onset_min_active', ctypes.c_uint8),
+        ('release_frames', ctypes.c_uint8),
+        ('slip_permille', ctypes.c_uint16),
+        ('slip_noise_counts', ctypes.c_uint8),
+        ('slip_gate_permille', ctypes.c_uint16),
+        ('slip_frames', ctypes.c_uint8),
+        ('slip_ema_shift', ctypes.c_uint8),
+        ('slip_fast_shift', ctypes.c_uint8),
+        ('slip_refractory_frames', ctypes.c_uint16),
+        ('dead_floor_counts', ctypes.c_uint16),
+        ('saturated_counts', ctypes.c_uint16),
+        ('fault_frames', ctypes.c_uint16),
+    ]
+
+
+class TactileAppCfg(ctypes.Structure):
+    """tactile_app_cfg_t (firmware/app/tactile_app.h)."""
+
+    _fields_ = [
+        ('scan', TactScanCfg),
+        ('proc', TactProcCfg),
+    ]
+
+
+class TactFrame(ctypes.Structure):
+    """tact_frame_t (firmware/core/tactile/tact_scan.h)."""
+
+    _fields_ = [
+        ('seq', ctypes.c_uint32),
+        ('t_start_us', ctypes.c_uint32),
+        ('t_end_us', ctypes.c_uint32),
+        ('rows', ctypes.c_uint8),
+        ('cols', ctypes.c_uint8),
+        ('raw', (ctypes.c_uint16 * 512 * 2)),
+    ]
+
+
+class TactFeatures(ctypes.Structure):
+    """tact_pad_features_t (firmware/core/tactile/tact_feat.h)."""
+
+    _fields_ = [
+        ('total_counts', ctypes.c_uint32),
+        ('area_taxels', ctypes.c_uint16),
+        ('active_taxels', ctypes.c_uint16),
+        ('active_rows', ctypes.c_uint8),
+        ('active_cols', ctypes.c_uint8),
+        ('peak_counts', ctypes.c_uint16),
+        ('centroid_row_q8', ctypes.c_int32),
+        ('centroid_col_q8', ctypes.c_int32),
+        ('slip_permille', ctypes.c_uint16),
+        ('d_total_permille', ctypes.c_int16),
+        ('n_saturated', ctypes.c_uint16),
+    ]
+
+
+class TactEvent(ctypes.Structure):
+    """tact_event_t (firmware/core/tactile/tact_event.h)."""
+
+    _fields_ = [
+        ('t_us', ctypes.c_uint32),
+        ('frame_seq', ctypes.c_uint32),
+        ('value', ctypes.c_uint32),
+        ('code', ctypes.c_uint16),
+        ('type', ctypes.c_uint8),
+        ('pad', ctypes.c_uint8),
+        ('row', ctypes.c_uint8),
+        ('col', ctypes.c_uint8),
+        ('reserved', ctypes.c_uint8 * 2),
+    ]
+
+
+class TactFaults(ctypes.Structure):
+    """tact_pad_faults_t (firmware/core/tactile/tact_fault.h)."""
+
+    _fields_ = [
+        ('dead_rows', ctypes.c_uint16),
+        ('dead_cols', ctypes.c_uint32),
+        ('shorted_cols', ctypes.c_uint32),
+        ('disconnected', ctypes.c_bool),
+        ('saturated', ctypes.c_bool),
+        ('n_saturated', ctypes.c_uint16),
+    ]
+
+
+class TactScanStats(ctypes.Structure):
+    """tact_scan_stats_t (firmware/core/tactile/tact_scan.h)."""
+
+    _fields_ = [
+        ('frames', ctypes.c_uint32),
+        ('dropped', ctypes.c_uint32),
+        ('timeouts', ctypes.c_uint32),
+        ('bad_bursts', ctypes.c_uint32),
+        ('overruns', ctypes.c_uint32),
+        ('last_frame_us', ctypes.c_uint32),
+        ('max_frame_us', ctypes.c_uint32),
+    ]
+
+
+class TactRecord(ctypes.Structure):
+    """tfg_fw_tact_record_t (firmware/ports/host/tfg_fw_tactile.h)."""
+
+    _fields_ = [
+        ('seq', ctypes.c_uint32),
+        ('t_start_us', ctypes.c_uint32),
+        ('t_end_us', ctypes.c_uint32),
+        ('flags', ctypes.c_uint32),
+        ('feat', TactFeatures * 2),
+    ]
+
+
+class TactileBridgeStats(ctypes.Structure):
+    """tactile_bridge_stats_t (firmware/app/tactile_bridge.h)."""
+
+    _fields_ = [
+        ('onsets_used', ctypes.c_uint32),
+        ('onsets_ignored', ctypes.c_uint32),
+        ('slips_used', ctypes.c_uint32),
+        ('slips_ignored', ctypes.c_uint32),
+        ('faults', ctypes.c_uint32),
+        ('recaptures', ctypes.c_uint32),
+        ('link_lost', ctypes.c_uint32),
+        ('last_onset_t_us', ctypes.c_uint32),
+        ('closing_onset_t_us', ctypes.c_uint32),
+        ('frozen', ctypes.c_uint8),
+        ('usable_mask', ctypes.c_uint8),
+        ('fault_mask', ctypes.c_uint8),
+        ('recapture_due', ctypes.c_uint8),
+    ]
+
+
+class ForceNetStats(ctypes.Structure):
+    """force_net_app_stats_t (firmware/app/force_net_app.h)."""
+
+    _fields_ = [
+        ('inferences', ctypes.c_uint32),
+        ('overruns', ctypes.c_uint32),
+        ('not_ready', ctypes.c_uint32),
+        ('input_saturated', ctypes.c_uint32),
+        ('layer_saturated', ctypes.c_uint32),
+        ('applied', ctypes.c_uint32),
+        ('clamped', ctypes.c_uint32),
+        ('tokens_accepted', ctypes.c_uint32),
+        ('tokens_refused', ctypes.c_uint32),
+        ('errors', ctypes.c_uint32),
+        ('last_err', ctypes.c_uint16),
+        ('token_frame_id', ctypes.c_uint16),
+        ('token_t_us', ctypes.c_uint32),
+        ('last_t_us', ctypes.c_uint32),
+        ('last_out_mN', ctypes.c_int32),
+        ('last_applied_mN', ctypes.c_int32),
+        ('base_mN', ctypes.c_int32),
+        ('flags', ctypes.c_uint8),
+    ]
+
+
+class ForceNetCfg(ctypes.Structure):
+    """force_net_app_cfg_t (firmware/app/force_net_app.h)."""
+
+    _fields_ = [
+        ('period_us', ctypes.c_uint32),
+        ('token_stale_us', ctypes.c_uint32),
+        ('tactile_stale_us', ctypes.c_uint32),
+    ]

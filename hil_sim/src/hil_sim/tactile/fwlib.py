@@ -21,6 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
+from hil_sim import fw_structs
 from hil_sim.lockstep import FirmwareNotBuilt, find_library
 
 ABI_VERSION = 2
@@ -35,73 +36,18 @@ u8, u16, u32 = ctypes.c_uint8, ctypes.c_uint16, ctypes.c_uint32
 i16, i32 = ctypes.c_int16, ctypes.c_int32
 
 
-class ScanCfg(ctypes.Structure):
-    _fields_ = [("rows", u8), ("cols", u8), ("col_drive", u8), ("row_mux_offset", u8),
-                ("settle_col_us", u16), ("settle_row_us", u16), ("frame_period_us", u32),
-                ("burst_timeout_us", u32)]
-
-
-class Steps(ctypes.Structure):
-    _fields_ = [(n, ctypes.c_bool) for n in
-                ("xtalk", "baseline", "gain", "track", "faults", "mask_faulty", "events")]
-
-
-class ProcCfg(ctypes.Structure):
-    _fields_ = [("steps", Steps), ("adc_offset_counts", u16), ("full_scale_counts", u16),
-                ("xtalk_iterations", u8), ("baseline_n", u8), ("track_shift", u8),
-                ("noise_counts", u16), ("contact_counts", u16), ("onset_total_counts", u16),
-                ("release_total_counts", u16), ("onset_min_area", u8), ("onset_min_active", u8),
-                ("release_frames", u8),
-                ("slip_permille", u16), ("slip_noise_counts", u8), ("slip_gate_permille", u16),
-                ("slip_frames", u8),
-                ("slip_ema_shift", u8), ("slip_fast_shift", u8), ("slip_refractory_frames", u16),
-                ("dead_floor_counts", u16), ("saturated_counts", u16), ("fault_frames", u16)]
-
-
-class AppCfg(ctypes.Structure):
-    _fields_ = [("scan", ScanCfg), ("proc", ProcCfg)]
-
-
-class Frame(ctypes.Structure):
-    _fields_ = [("seq", u32), ("t_start_us", u32), ("t_end_us", u32), ("rows", u8), ("cols", u8),
-                ("raw", (u16 * MAX_PER_PAD) * N_PADS)]
-
-
-class Features(ctypes.Structure):
-    _fields_ = [("total_counts", u32), ("area_taxels", u16), ("active_taxels", u16),
-                ("active_rows", u8), ("active_cols", u8), ("peak_counts", u16),
-                ("centroid_row_q8", i32), ("centroid_col_q8", i32), ("slip_permille", u16),
-                ("d_total_permille", i16), ("n_saturated", u16)]
-
-
-class Event(ctypes.Structure):
-    _fields_ = [("t_us", u32), ("frame_seq", u32), ("value", u32), ("code", u16), ("type", u8),
-                ("pad", u8), ("row", u8), ("col", u8), ("reserved", u8 * 2)]
-
-
-class Faults(ctypes.Structure):
-    _fields_ = [("dead_rows", u16), ("dead_cols", u32), ("shorted_cols", u32),
-                ("disconnected", ctypes.c_bool), ("saturated", ctypes.c_bool),
-                ("n_saturated", u16)]
-
-
-class ScanStats(ctypes.Structure):
-    _fields_ = [(n, u32) for n in ("frames", "dropped", "timeouts", "bad_bursts", "overruns",
-                                   "last_frame_us", "max_frame_us")]
-
-
-class Record(ctypes.Structure):
-    _fields_ = [("seq", u32), ("t_start_us", u32), ("t_end_us", u32), ("flags", u32),
-                ("feat", Features * N_PADS)]
-
-
-class BridgeStats(ctypes.Structure):
-    """tactile_bridge_stats_t (firmware/app/tactile_bridge.h)."""
-
-    _fields_ = [(n, u32) for n in ("onsets_used", "onsets_ignored", "slips_used",
-                                   "slips_ignored", "faults", "recaptures", "link_lost",
-                                   "last_onset_t_us", "closing_onset_t_us")] + \
-        [(n, u8) for n in ("frozen", "usable_mask", "fault_mask", "recapture_due")]
+# Generated from the tactile headers (hil_sim/fw_structs.py, firmware/tools/gen_fw_structs.py).
+ScanCfg = fw_structs.TactScanCfg
+Steps = fw_structs.TactSteps
+ProcCfg = fw_structs.TactProcCfg
+AppCfg = fw_structs.TactileAppCfg
+Frame = fw_structs.TactFrame
+Features = fw_structs.TactFeatures
+Event = fw_structs.TactEvent
+Faults = fw_structs.TactFaults
+ScanStats = fw_structs.TactScanStats
+Record = fw_structs.TactRecord
+BridgeStats = fw_structs.TactileBridgeStats
 
 
 _SIZES = [ScanCfg, ProcCfg, Frame, Features, Event, Faults, None, ScanStats, Record,
