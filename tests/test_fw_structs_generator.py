@@ -66,5 +66,8 @@ def test_the_mirrors_have_the_libraries_sizes(firmware_lib):
 
 def test_two_dimensional_arrays_and_derived_sizes_are_mirrored():
     # uint16_t raw[TACT_N_PADS][TACT_MAX_TAXELS_PER_PAD], the size a product of two #defines.
-    text = (ROOT / gen_fw_structs.OUT).read_text()
-    assert "('raw', (ctypes.c_uint16 * 512) * 2)," in text
+    from hil_sim import fw_structs
+
+    raw = dict(fw_structs.TactFrame._fields_)["raw"]
+    assert raw._length_ == 2 and raw._type_._length_ == 512  # [pad][taxel]
+    assert raw._type_._type_ is ctypes.c_uint16
