@@ -193,6 +193,8 @@ def render_h(s: Schema, command: str) -> str:
         f"#define LINK_CHUNK_BYTES {s.chunk_bytes}u ///< data bytes per transfer chunk (bytes)",
         f"#define LINK_N_MSGS {len(s.messages)}u ///< messages in the schema (count)",
         f"#define LINK_N_ERRS {len(s.errors)}u ///< error codes in tfg_err.h (count)",
+        *[f"#define LINK_FRAMING_{c.const} {c.value}u ///< {c.doc} ({c.unit or 'count'})"
+          for c in s.framing.values()],
         "",
         "/// Message IDs (the second header byte).",
         "enum {",

@@ -190,6 +190,8 @@ def render_py(s: Schema, command: str) -> str:
         '"""Data bytes per chunk of chunked transfers (bytes)."""',
         *[line for lim in s.limits.values()
           for line in (f"{lim.const} = {lim.value}", f'"""{lim.doc} ({lim.unit or "count"})."""')],
+        *[line for c in s.framing.values()
+          for line in (f"FRAMING_{c.const} = {c.value}", f'"""{c.doc} ({c.unit or "count"})."""')],
         "LIMITS: dict[str, int] = {",
         *[f"    {q(lim.name)}: {lim.const}," for lim in s.limits.values()],
         "}",
@@ -224,6 +226,7 @@ def render_py(s: Schema, command: str) -> str:
             "__all__ = ["]
     public = ["CHUNK_BYTES", "ERR_DOC", "Err", "LIMITS", "LinkError", "MAX_PAYLOAD", "MESSAGES",
               "Message", *[lim.const for lim in s.limits.values()],
+              *[f"FRAMING_{c.const}" for c in s.framing.values()],
               "MsgClass", "PROTO_VERSION", "SCHEMA_HASH", "SCHEMA_SHA256", "decode_payload",
               *[camel(e.name) for e in s.enums.values()], *names]
     out += [f"    {q(n)}," for n in sorted(public)] + ["]"]

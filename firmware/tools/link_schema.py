@@ -152,6 +152,7 @@ class Schema:
     doc: str
     enums: dict[str, Enum]
     limits: dict[str, Limit]
+    framing: dict[str, Limit]
     errors: list[ErrCode]
     messages: list[Message]
     err_source: str
@@ -365,10 +366,10 @@ def load_errors(path: Path) -> list[ErrCode]:
     return codes
 
 
-def _load_limits(raw: dict) -> dict[str, Limit]:
+def _load_limits(raw: dict, section: str = "limits") -> dict[str, Limit]:
     limits: dict[str, Limit] = {}
     for name, body in raw.items():
-        w = f"limits.{name}"
+        w = f"{section}.{name}"
         if not isinstance(body, dict):
             raise SchemaError(f"{w}: must be a table {{ value, unit, doc }}")
         _only(body, {"value", "unit", "doc"}, w)
@@ -399,6 +400,7 @@ def _canonical(s: Schema) -> str:
                      "chunk_bytes": s.chunk_bytes},
         "enums": {n: enum_c(e) for n, e in sorted(s.enums.items())},
         "limits": {n: [lim.value, lim.unit] for n, lim in sorted(s.limits.items())},
+        "framing_constants": {n: c.value for n, c in sorted(s.framing.items())},
         "errors": [[e.name, e.value] for e in s.errors],
         "messages": [{"id": m.id, "name": m.name, "class": m.cls, "reply": m.reply,
                       "extensible": m.extensible, "fields": [field_c(f) for f in m.fields]}
@@ -413,7 +415,8 @@ def load(schema_path: Path, root: Path) -> Schema:
         raw = tomllib.loads(schema_path.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as exc:
         raise SchemaError(f"{schema_path.name}: {exc}") from exc
-    _only(raw, {"protocol", "limits", "enums", "flags", "errors", "message"}, schema_path.name)
+    _only(raw, {"protocol", "limits", "framing", "enums", "flags", "errors", "message"},
+          schema_path.name)
     proto = _need(raw, "protocol", "schema", dict)
     _only(proto, {"version", "max_payload", "chunk_bytes", "doc"}, "protocol")
     version = _need(proto, "version", "protocol", int)
@@ -433,6 +436,7 @@ def load(schema_path: Path, root: Path) -> Schema:
     err_source = _need(err_raw, "source", "errors", str)
     errors = load_errors(root / err_source)
     limits = _load_limits(raw.get("limits", {}))
+    framing = _load_limits(raw.get("framing", {}), "framing")
     messages = [_load_message(m, k, enums, max_payload, chunk_bytes, limits)
                 for k, m in enumerate(_need(raw, "message", "schema", list))]
     ids, names = {}, {}
@@ -445,7 +449,8 @@ def load(schema_path: Path, root: Path) -> Schema:
     for m in messages:
         if m.reply is not None and (m.reply not in names or names[m.reply].cls != "reply"):
             raise SchemaError(f"message '{m.name}': reply '{m.reply}' is not a reply message")
-    s = Schema(version, max_payload, chunk_bytes, _doc(proto, "protocol"), enums, limits, errors,
+    s = Schema(version, max_payload, chunk_bytes, _doc(proto, "protocol"), enums, limits, framing,
+               errors,
                sorted(messages, key=lambda m: m.id), err_source)
     s.canonical = _canonical(s)
     digest = hashlib.sha256(s.canonical.encode("ascii")).digest()

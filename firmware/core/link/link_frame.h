@@ -17,10 +17,11 @@
 #include "link/link_msgs.h"
 #include "tfg_err.h"
 
-#define LINK_DELIM 0x00u     ///< frame delimiter byte
-#define LINK_HDR_LEN 9u      ///< header bytes: version, ID, flags, seq (2), t_us (4)
-#define LINK_CRC_LEN 4u      ///< CRC-32 bytes after the payload
-#define LINK_FLAG_SYNC 0x01u ///< flags bit 0: sequence numbering (re)starts at this frame
+// The framing's numbers live in the link schema ([framing]), generated into link_msgs.h.
+#define LINK_DELIM LINK_FRAMING_DELIM         ///< frame delimiter byte
+#define LINK_HDR_LEN LINK_FRAMING_HEADER_LEN  ///< header bytes: version, ID, flags, seq, t_us
+#define LINK_CRC_LEN LINK_FRAMING_CRC_LEN     ///< CRC-32 bytes after the payload
+#define LINK_FLAG_SYNC LINK_FRAMING_FLAG_SYNC ///< flags bit 0: sequence numbering (re)starts
 
 /// Shortest decoded frame: header and CRC, empty payload (bytes).
 #define LINK_FRAME_MIN_RAW (LINK_HDR_LEN + LINK_CRC_LEN)

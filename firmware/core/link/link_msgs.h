@@ -14,11 +14,17 @@
 #include "tfg_err.h"
 
 #define LINK_PROTO_VERSION 1u ///< protocol version in every frame header
-#define LINK_SCHEMA_HASH UINT32_C(0x887327EC) ///< SHA-256 of the schema's wire content, first 4 bytes LE
+#define LINK_SCHEMA_HASH UINT32_C(0xAA72F93E) ///< SHA-256 of the schema's wire content, first 4 bytes LE
 #define LINK_MAX_PAYLOAD 320u ///< longest payload of any frame (bytes)
 #define LINK_CHUNK_BYTES 256u ///< data bytes per transfer chunk (bytes)
 #define LINK_N_MSGS 28u ///< messages in the schema (count)
 #define LINK_N_ERRS 71u ///< error codes in tfg_err.h (count)
+#define LINK_FRAMING_DELIM 0u ///< frame delimiter byte (count)
+#define LINK_FRAMING_HEADER_LEN 9u ///< header bytes: version, message ID, flags, sequence number (2), sender time (4) (bytes)
+#define LINK_FRAMING_CRC_LEN 4u ///< CRC-32 bytes after the payload (bytes)
+#define LINK_FRAMING_FLAG_SYNC 1u ///< header flags bit 0: sequence numbering (re)starts at this frame (count)
+#define LINK_FRAMING_SEQ_WINDOW 32u ///< sequence numbers remembered behind the newest (count)
+#define LINK_FRAMING_SEQ_RESYNC_AFTER 16u ///< stale frames in a row taken as a sender restart (count)
 
 /// Message IDs (the second header byte).
 enum {

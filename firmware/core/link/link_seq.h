@@ -8,8 +8,12 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#define LINK_SEQ_WINDOW 32u       ///< sequence numbers remembered behind the newest (count)
-#define LINK_SEQ_RESYNC_AFTER 16u ///< stale frames in a row taken as a sender restart (count)
+#include "link/link_msgs.h"
+
+#define LINK_SEQ_WINDOW                                                                            \
+    LINK_FRAMING_SEQ_WINDOW ///< sequence numbers remembered behind the newest (count)
+#define LINK_SEQ_RESYNC_AFTER                                                                      \
+    LINK_FRAMING_SEQ_RESYNC_AFTER ///< stale frames in a row: a restart (count)
 
 /// What to do with a frame, by its sequence number.
 typedef enum {

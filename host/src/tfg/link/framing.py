@@ -16,26 +16,29 @@ import zlib
 from dataclasses import dataclass, fields
 from enum import IntEnum
 
+from tfg.link import messages
 from tfg.link.codec import LinkError, Message
 from tfg.link.messages import MAX_PAYLOAD, MESSAGES, PROTO_VERSION, Err, MsgClass
 
-DELIM = 0x00
+# The framing's numbers live in the link schema ([framing]), generated into messages.py.
+DELIM = messages.FRAMING_DELIM
 """Frame delimiter byte."""
 HEADER = struct.Struct("<BBBHI")
 """Frame header: version, message ID, flags, sequence number, sender time (us)."""
 HEADER_LEN = HEADER.size
 """Header bytes (9)."""
-CRC_LEN = 4
+assert HEADER_LEN == messages.FRAMING_HEADER_LEN, "framing.HEADER differs from the schema"
+CRC_LEN = messages.FRAMING_CRC_LEN
 """CRC-32 bytes after the payload."""
-FLAG_SYNC = 0x01
+FLAG_SYNC = messages.FRAMING_FLAG_SYNC
 """Header flags bit 0: sequence numbering (re)starts at this frame."""
 MIN_RAW = HEADER_LEN + CRC_LEN
 """Shortest decoded frame: header and CRC (bytes)."""
 MAX_RAW = HEADER_LEN + MAX_PAYLOAD + CRC_LEN
 """Longest decoded frame (bytes)."""
-SEQ_WINDOW = 32
+SEQ_WINDOW = messages.FRAMING_SEQ_WINDOW
 """Sequence numbers remembered behind the newest (count), as LINK_SEQ_WINDOW."""
-SEQ_RESYNC_AFTER = 16
+SEQ_RESYNC_AFTER = messages.FRAMING_SEQ_RESYNC_AFTER
 """Stale frames in a row taken as a sender restart (count), as LINK_SEQ_RESYNC_AFTER."""
 
 

@@ -19,9 +19,9 @@ from tfg.link.codec import F, LinkError, Message, MsgClass, MsgSpec
 
 PROTO_VERSION = 1
 """Protocol version in every frame header and in the handshake."""
-SCHEMA_HASH = 0x887327EC
+SCHEMA_HASH = 0xAA72F93E
 """First 4 bytes (little-endian) of SCHEMA_SHA256: the handshake compares it."""
-SCHEMA_SHA256 = "ec2773883803c2f48a4c0367e635e996b41aed86ed6115ae9c91e259b83946c2"
+SCHEMA_SHA256 = "3ef972aa827f6a1042adfb27e2a58de8c926f90595e9e3cf211007d3f0b31fe8"
 """SHA-256 of the canonical JSON of the schema's wire content (not its doc strings)."""
 MAX_PAYLOAD = 320
 """Longest payload of any frame (bytes)."""
@@ -35,6 +35,18 @@ PWM_FULL_SCALE = 885
 """XL430 Goal PWM for 100 % duty (control table) (count)."""
 PWM_ABS_MAX = 300
 """most PWM any calibration point or calibration drive may use (34 %) (count)."""
+FRAMING_DELIM = 0
+"""frame delimiter byte (count)."""
+FRAMING_HEADER_LEN = 9
+"""header bytes: version, message ID, flags, sequence number (2), sender time (4) (bytes)."""
+FRAMING_CRC_LEN = 4
+"""CRC-32 bytes after the payload (bytes)."""
+FRAMING_FLAG_SYNC = 1
+"""header flags bit 0: sequence numbering (re)starts at this frame (count)."""
+FRAMING_SEQ_WINDOW = 32
+"""sequence numbers remembered behind the newest (count)."""
+FRAMING_SEQ_RESYNC_AFTER = 16
+"""stale frames in a row taken as a sender restart (count)."""
 LIMITS: dict[str, int] = {
     "hard_ceiling_mN": HARD_CEILING_mN,
     "min_force_mN": MIN_FORCE_mN,
@@ -1100,6 +1112,12 @@ __all__ = [
     "Err",
     "Event",
     "EventKind",
+    "FRAMING_CRC_LEN",
+    "FRAMING_DELIM",
+    "FRAMING_FLAG_SYNC",
+    "FRAMING_HEADER_LEN",
+    "FRAMING_SEQ_RESYNC_AFTER",
+    "FRAMING_SEQ_WINDOW",
     "Fault",
     "Grasp",
     "GraspState",
