@@ -276,26 +276,14 @@ def machine() -> dict:
 def record(path: Path, grasps: list[Grasp], summary: list[dict], command: str) -> None:
     """The results file: JSON (machine, commit, command, per-grasp and summary figures) and
     a Markdown table beside it (same name, .md)."""
-    import json
-
+    from tfg.cli.output import dumps
     from tfg.fileio import write_atomic
 
     body = {"format": "tfg-force-bench/1", "command": command, "machine": machine(),
             "summary": summary, "grasps": [asdict(g) for g in grasps]}
-    text = json.dumps(_finite(body), indent=1, allow_nan=False)
+    text = dumps(body, indent=1)  # strict JSON: a figure not reached is null
     write_atomic(path, text + "\n")
     md = ["# Force loop benchmark", "", f"`{command}` on {body['machine']['host']} "
           f"({body['machine']['cpus']} CPUs, commit {body['machine']['commit']}), lockstep "
           "simulation.", "", "```"] + table_lines(summary) + ["```", ""]
     write_atomic(path.with_suffix(".md"), "\n".join(md))
-
-
-def _finite(o):
-    """o with every NaN or infinity as None (strict JSON)."""
-    if isinstance(o, float):
-        return o if math.isfinite(o) else None
-    if isinstance(o, dict):
-        return {k: _finite(v) for k, v in o.items()}
-    if isinstance(o, (list, tuple)):
-        return [_finite(v) for v in o]
-    return o
