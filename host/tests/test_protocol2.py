@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-"""Protocol 2.0 framing against the e-manual's packets (dynamixel.md test vectors)."""
+"""Protocol 2.0 framing against the e-manual's packets (the ROBOTIS e-manual's example packets)."""
 
 from __future__ import annotations
 

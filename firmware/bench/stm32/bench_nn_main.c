@@ -91,7 +91,7 @@ static void bench_same(const char *name, const int8_t *a, const int8_t *b, uint3
     semihost_write0(line);
 }
 
-// ---- fully connected 256 x 196 (the int8.md reference layer) ----
+// ---- fully connected 256 x 196 (the reference layer of the int8 budget) ----
 #define FC_IN 196u
 #define FC_OUT 256u
 static int8_t g_fc_w[FC_OUT * FC_IN];

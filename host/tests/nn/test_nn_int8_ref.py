@@ -24,7 +24,7 @@ def _round_half_away(q: Fraction) -> int:
 
 
 def requantize_model(acc: int, m: int, shift: int) -> int:
-    """int8.md's definition written with exact fractions: a second, independent form."""
+    """The requantization rule (nn_fixed.h) with exact fractions: a second, independent form."""
     x = max(min(acc * 2 ** max(shift, 0), ref.INT32_MAX), ref.INT32_MIN)
     h = _round_half_up(Fraction(x * m, 2**31))
     return _round_half_away(Fraction(h, 2 ** max(-shift, 0)))

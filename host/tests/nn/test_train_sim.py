@@ -29,11 +29,14 @@ def test_unknown_data_set_is_refused_in_one_line():
         make_data("teleop", 4, seed=0)
 
 
-def test_training_on_sim_reports_error_per_task():
-    result = train(samples=24, epochs=2, seed=1, batch_size=16, val_samples=48,
+def test_training_on_sim_learns_beyond_a_constant_and_reports_error_per_task():
+    result = train(samples=200, epochs=6, seed=1, batch_size=16, val_samples=96,
                    data_kind="sim")
-    assert np.isfinite(result.val_rmse_N)
-    held_out = make_data("sim", 48, seed=1 + VALIDATION_SEED_OFFSET)
+    held_out = make_data("sim", 96, seed=1 + VALIDATION_SEED_OFFSET)
+    # The trivial baseline: the training set's mean force, on the same held-out draw.
+    constant = make_data("sim", 200, seed=1).force_N.mean()
+    baseline_rmse = float(np.sqrt(np.mean((held_out.force_N - constant) ** 2)))
+    assert result.val_rmse_N < 0.5 * baseline_rmse  # measured: 0.37 N against 1.13 N
     assert set(result.val_per_task_rmse_N) == {TASKS[k] for k in set(held_out.task.tolist())}
     assert len(result.val_per_task_rmse_N) >= 2
 

@@ -23,8 +23,8 @@ typedef struct {
     size_t n_wire;      ///< encoded length (bytes)
 } dxl_vector_t;
 
-// Note: dynamixel.md labels the PING status "model 1060", but its bytes 06 04 say 1030: the
-// e-manual example answers from an XM430-W210. The bytes are what we test.
+// Note: a widely copied reference labels the PING status "model 1060", but its bytes 06 04 say
+// 1030: the e-manual example answers from an XM430-W210. The bytes are what we test.
 static const dxl_vector_t dxl_vectors[] = {
     {"PING id1",
      1,

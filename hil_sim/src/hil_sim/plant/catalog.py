@@ -4,7 +4,7 @@
 ``sample_object(kind, rng)`` draws one ``ObjectParams``; the ranges are the
 ``*Ranges`` dataclasses below, every (lo, hi) pair uniform unless said
 otherwise. "task table" = the force windows and sizes of
-``hardware-and-tasks.md``; "assumption" = our choice with its reason, picked so
+the paper's task set; "assumption" = our choice with its reason, picked so
 that a grasp at the middle of the task's force window is stable for
 (nearly) every sample while the window's edges are where failures start, as
 the paper's tasks describe. Replace them with measured produce when you have it.

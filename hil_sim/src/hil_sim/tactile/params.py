@@ -2,7 +2,7 @@
 """Parameters of the simulated FlexiTac-style resistive pad, with units and sources.
 
 Every number is either a datasheet fact, a fact from the project notes
-(``hardware-and-tasks.md``: 16x16 taxels, row mux, 74HC595 or mux column drive,
+(the reference build: 16x16 taxels, row mux, 74HC595 or mux column drive,
 one ADC), or an ASSUMPTION stated next to it, to be replaced by measurements.
 """
 

@@ -19,7 +19,8 @@ states at 168 MHz (RM0090, 2.7-3.6 V); the ART's data cache has only 8
 lines of 16 bytes, smaller than a conv layer's weights, so every 16-byte line
 of weights is taken to miss once per use: each MAC reads one weight byte.
 With the SIMD 256x196 layer (2.08 instr/MAC) this gives 2.9 cycles/MAC, at
-or above int8.md's 2.4-2.8: the estimate errs on the slow side. The floor
+or above the 2.4-2.8 cycles/MAC expected of SMLAD loops: the estimate errs on
+the slow side. The floor
 (1 cycle per instruction, the Cortex-M4 issues at most one) is printed too:
 it bounds the time from below whatever the memory system does.
 """

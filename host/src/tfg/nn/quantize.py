@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """Post-training int8 quantization of the force network and its integer forward pass.
 
-Scheme (``design/int8.md``): weights int8 per output channel, zero point 0, [-127, 127];
+Scheme (the firmware's kernels, firmware/core/nn/nn_fixed.h): weights int8 per output
+channel, zero point 0, [-127, 127];
 activations int8 per tensor with scale/zero point from the calibrated range (always
 containing 0, so real 0 is exact); bias int32 at s_in * s_w[c]; every rescale a
 (multiplier, shift) from ``int8_ref.quantize_multiplier``; ReLU folded into act_min;

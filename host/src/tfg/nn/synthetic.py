@@ -44,7 +44,7 @@ FORCE_WINDOW_N = {
     "dropper": (0.8, 3.0),
     "vine_tomato": (2.0, 5.0),
 }
-"""Demonstrated force window per task [N] (design/hardware-and-tasks.md)."""
+"""Demonstrated force window per task [N] (the paper's task set)."""
 
 PADS = 2
 TAXELS = 16
