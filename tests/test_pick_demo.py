@@ -17,7 +17,10 @@ def test_pick_a_cherry_tomato_end_to_end(tmp_path, firmware_lib):
     report = json.loads(result.stdout)
     assert report["outcome"] == "held"
     assert "HOLDING" in report["states"]
-    assert 0.5 <= report["peak_force_N"] <= 7.0  # inside the tomato's window
+    # The force reached the target (the window's middle) without overshooting it: the
+    # tomato's whole window (0.5-7 N) would let a loop that never got there pass.
+    target = report["target_N"]
+    assert 0.85 * target <= report["peak_force_N"] <= 1.10 * target  # measured: 0.97
     assert png.stat().st_size > 10_000
     assert report["tact_sum_peak"] > 1000  # the pads see the tomato (plotted below the force)
     assert report["tactile_onsets"] >= 1

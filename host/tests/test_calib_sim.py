@@ -54,12 +54,21 @@ def test_sim_calibration_map_spans_the_commandable_range() -> None:
     assert table[0]["force_N"] <= 2.0
     assert table[-1]["force_N"] >= 40.0
     assert all(b["force_N"] > a["force_N"] for a, b in zip(table, table[1:], strict=False))
+    # Each point is the simulated unit's true stall force at that PWM: the plant's measured
+    # 0.2 N per count over a 0.45 N friction floor (hil_sim/tests/test_plant_transmission.py),
+    # less what the winding's warming takes during the run (copper, under 1.5 %).
+    for p in table:
+        truth = 0.2 * p["pwm_counts"] - 0.45
+        assert p["force_N"] == pytest.approx(truth, abs=0.1 + 0.015 * truth), p
 
 
 def test_sim_calibration_detects_the_friction_floor() -> None:
     _firmware_or_skip()
     fr = _run().doc["friction"]
-    assert 0 <= fr["pwm_running_counts"] <= fr["pwm_breakaway_counts"] < 20
+    # The plant's chain friction is the 0.45 N floor: 2.25 counts of running friction, its
+    # static friction ~1.5x that (hil_sim/plant/params.py).
+    assert 1 <= fr["pwm_running_counts"] <= 3
+    assert fr["pwm_running_counts"] < fr["pwm_breakaway_counts"] <= 6
 
 
 def test_cli_writes_file_and_plot_and_prints_the_numbers(tmp_path: Path, capsys) -> None:
