@@ -5,11 +5,18 @@ from __future__ import annotations
 
 import copy
 import json
+import re
 from pathlib import Path
 
 import pytest
 
-from tfg.calib.record import CalibrationError, load_calibration, save_calibration, to_calib_table
+from tfg.calib.record import (
+    CalibrationError,
+    load_calibration,
+    save_calibration,
+    to_calib_table,
+    unit_id_for,
+)
 from tfg.cli.main import main
 
 REPO = Path(__file__).resolve().parents[2]
@@ -18,7 +25,8 @@ DEFAULT_FILE = REPO / "calib" / "default_reference.json"
 
 def _good() -> dict:
     return {
-        "schema": "tfg-calib/1", "unit": "u7", "unit_id": 7, "calib_id": 1, "temp_C": 25.0,
+        "schema": "tfg-calib/1", "unit": "u7", "unit_id": unit_id_for("u7"), "calib_id": 1,
+        "temp_C": 25.0,
         "friction": {"pwm_breakaway_counts": 9, "pwm_running_counts": 6},
         "geometry": {"pos_open_counts": [200, 200], "travel_um_per_rev": 53407,
                      "width_open_um": 95000},
@@ -61,7 +69,8 @@ def test_unusable_file_is_refused_saying_which(tmp_path: Path, mutate, fragment:
 
 
 def test_any_unit_is_accepted_when_none_is_asked(tmp_path: Path) -> None:
-    assert load_calibration(_write(tmp_path, _bad(lambda d: d.update(unit="u8"))))["unit"] == "u8"
+    doc = _bad(lambda d: d.update(unit="u8", unit_id=unit_id_for("u8")))
+    assert load_calibration(_write(tmp_path, doc))["unit"] == "u8"
 
 
 def test_not_json_is_refused(tmp_path: Path) -> None:
@@ -102,3 +111,26 @@ def test_shipped_default_file_matches_the_firmware_default_table() -> None:
     assert to_calib_table(doc).encode() == CalibTable.decode(fw_rec).encode(), (
         "calib/default_reference.json is stale: run "
         "`tfg calib default --out calib/default_reference.json`")
+
+
+@pytest.mark.parametrize("change, says", [
+    (lambda d: d.pop("unit"), "unit must be the unit's name"),
+    (lambda d: d.update(fit=5), "fit must be an object"),
+    (lambda d: d.update(points=7), "points must be a list"),
+    (lambda d: d["table"][0].update(pwm_counts="8"), "pwm_counts must be a whole number"),
+    (lambda d: d["table"][0].update(pwm_counts=8.7), "pwm_counts must be a whole number"),
+    (lambda d: d.update(calib_id=2**40), "calib_id 1099511627776 outside 0..4294967295"),
+    (lambda d: d["geometry"].update(travel_um_per_rev=0), "travel_um_per_rev 0 outside"),
+    (lambda d: d.update(unit_id=12345), "unit_id 12345 is not unit 'u7'"),
+])
+def test_one_validator_refuses_what_show_and_push_used_to_let_through(tmp_path, capsys,
+                                                                       change, says):
+    # show crashed with a traceback on the first three, push truncated or stored the rest.
+    from tfg.cli.main import main as tfg
+
+    path = _write(tmp_path, _bad(change))
+    with pytest.raises(CalibrationError, match=re.escape(says)):
+        load_calibration(path)
+    assert tfg(["calib", "show", str(path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and says in err[0], err

@@ -50,10 +50,13 @@ def test_calib_push_refused_by_host_or_firmware_is_one_line_exit_2(vg, tmp_path,
     assert tfg(["calib", "push", str(tmp_path / "bad.json"), "--port", vg.link]) == 2
     assert "bad.json" in _last_line(capsys.readouterr().err)
     doc = json.loads((tmp_path / "d.json").read_text())
-    doc["unit_id"], doc["calib_id"] = 0x1234, 1
+    from tfg.calib.record import unit_id_for
+
+    doc["unit"], doc["unit_id"], doc["calib_id"] = "ua", unit_id_for("ua"), 1
     (tmp_path / "a.json").write_text(json.dumps(doc))
     assert tfg(["calib", "push", str(tmp_path / "a.json"), "--port", vg.link]) == 0
-    doc["unit_id"], doc["calib_id"] = 0x5678, 2  # another unit's file: the firmware says no
+    # Another unit's file, consistent in itself: the host passes it, the firmware says no.
+    doc["unit"], doc["unit_id"], doc["calib_id"] = "ub", unit_id_for("ub"), 2
     (tmp_path / "b.json").write_text(json.dumps(doc))
     capsys.readouterr()
     assert tfg(["calib", "push", str(tmp_path / "b.json"), "--port", vg.link]) == 2

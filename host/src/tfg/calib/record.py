@@ -109,13 +109,64 @@ def save_calibration(doc: dict, path: str | Path) -> Path:
     return write_atomic(path, json.dumps(doc, indent=1) + "\n")
 
 
+def _whole(value, lo: int, hi: int, what: str) -> int:
+    """value if it is a whole number (an int in JSON, not 12.0, "12" or true) in lo..hi."""
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise CalibrationError(f"malformed: {what} must be a whole number, got {value!r}")
+    if not lo <= value <= hi:
+        raise CalibrationError(f"out of range: {what} {value} outside {lo}..{hi}")
+    return value
+
+
+def _check_fields(doc: dict) -> None:
+    """The fields every reader relies on: types and ranges, one rule a line."""
+    name = doc.get("unit")
+    if not isinstance(name, str) or not name:
+        raise CalibrationError(f"malformed: unit must be the unit's name, got {name!r}")
+    uid = _whole(doc.get("unit_id"), 0, 0xFFFFFFFF, "unit_id")
+    if uid not in (0, unit_id_for(name)):
+        raise CalibrationError(f"other unit: unit_id {uid} is not unit {name!r}'s "
+                               f"({unit_id_for(name)}; 0 for a generic table)")
+    _whole(doc.get("calib_id"), 0, 0xFFFFFFFF, "calib_id")
+    table = doc.get("table")
+    if not isinstance(table, list) or not all(isinstance(p, dict) for p in table):
+        raise CalibrationError("malformed: table must be a list of {pwm_counts, force_N}")
+    for p in table:
+        _whole(p.get("pwm_counts"), 0, PWM_FULL_SCALE, "table pwm_counts")
+        f = p.get("force_N")
+        if isinstance(f, bool) or not isinstance(f, (int, float)):
+            raise CalibrationError(f"malformed: table force_N must be a number, got {f!r}")
+    fr, geo = doc.get("friction"), doc.get("geometry")
+    if not isinstance(fr, dict) or not isinstance(geo, dict):
+        raise CalibrationError("malformed: friction and geometry must be objects")
+    _whole(fr.get("pwm_breakaway_counts"), 0, PWM_ABS_MAX, "pwm_breakaway_counts")
+    _whole(fr.get("pwm_running_counts"), 0, PWM_ABS_MAX, "pwm_running_counts")
+    pos = geo.get("pos_open_counts")
+    if not isinstance(pos, list) or len(pos) != 2:
+        raise CalibrationError(f"malformed: pos_open_counts must be two counts, got {pos!r}")
+    for c in pos:
+        _whole(c, 0, 4095, "pos_open_counts")
+    _whole(geo.get("travel_um_per_rev"), 10_000, 200_000, "travel_um_per_rev")
+    _whole(geo.get("width_open_um"), 10_000, 200_000, "width_open_um")
+    fit = doc.get("fit")
+    if fit is not None and not (isinstance(fit, dict) and isinstance(fit.get("residual_rms_N"),
+                                                                      (int, float))):
+        raise CalibrationError("malformed: fit must be an object with residual_rms_N")
+    points = doc.get("points")
+    if points is not None and not (isinstance(points, list) and all(
+            isinstance(p, dict) and isinstance(p.get("flags", []), list) for p in points)):
+        raise CalibrationError("malformed: points must be a list of measured points")
+
+
 def validate(doc: dict, unit: str | None = None) -> None:
-    """Raise CalibrationError (one line: which rule, what was found) unless doc is usable."""
+    """Raise CalibrationError (one line: which rule, what was found) unless doc is usable:
+    the one check `calib show`, `calib push` and every other reader rely on."""
     if not isinstance(doc, dict) or doc.get("schema") != SCHEMA:
         got = doc.get("schema") if isinstance(doc, dict) else type(doc).__name__
         raise CalibrationError(f"other schema: {got!r}, this tfg reads {SCHEMA!r}")
     if unit is not None and doc.get("unit") != unit:
         raise CalibrationError(f"other unit: file is for {doc.get('unit')!r}, not {unit!r}")
+    _check_fields(doc)
     try:
         table = [(int(p["pwm_counts"]), float(p["force_N"])) for p in doc["table"]]
         fr = doc["friction"]
