@@ -134,3 +134,9 @@ def test_one_validator_refuses_what_show_and_push_used_to_let_through(tmp_path, 
     assert tfg(["calib", "show", str(path)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and says in err[0], err
+
+
+def test_a_pulled_file_named_by_its_unit_id_is_valid(tmp_path):
+    uid = unit_id_for("u7")
+    doc = _bad(lambda d: d.update(unit=f"unit-{uid:08x}"))
+    assert load_calibration(_write(tmp_path, doc))["unit_id"] == uid

@@ -124,7 +124,9 @@ def _check_fields(doc: dict) -> None:
     if not isinstance(name, str) or not name:
         raise CalibrationError(f"malformed: unit must be the unit's name, got {name!r}")
     uid = _whole(doc.get("unit_id"), 0, 0xFFFFFFFF, "unit_id")
-    if uid not in (0, unit_id_for(name)):
+    # 0: a generic table; else the unit's name hashes to it, or names it (`calib pull`
+    # writes unit-<id in hex> when it is not told the name).
+    if uid not in (0, unit_id_for(name)) and name != f"unit-{uid:08x}":
         raise CalibrationError(f"other unit: unit_id {uid} is not unit {name!r}'s "
                                f"({unit_id_for(name)}; 0 for a generic table)")
     _whole(doc.get("calib_id"), 0, 0xFFFFFFFF, "calib_id")
