@@ -60,3 +60,10 @@ def test_unknown_modes_are_refused(capsys) -> None:
         main(["calib", "thermal", "--modes", "none,magic"])
     assert exc.value.code == 2
     assert "none, sensor, model" in capsys.readouterr().err
+
+
+def test_a_gauge_without_a_port_is_refused_not_ignored(capsys) -> None:
+    # It used to run the simulated test and ignore the gauge the user meant to read.
+    assert main(["calib", "thermal", "--gauge", "serial", "--gauge-port", "/dev/ttyUSB0"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--port" in err[0], err

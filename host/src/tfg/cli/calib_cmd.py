@@ -239,6 +239,11 @@ def _run_thermal(args: argparse.Namespace) -> int:
         from tfg.cli import calib_thermal_link
 
         return calib_thermal_link.run(args)
+    if args.gauge or args.gauge_port:
+        # A gauge reads a real gripper: without --port this would run the simulation and
+        # quietly ignore it.
+        raise ValueError("--gauge and --gauge-port read a gripper on --port PORT; without "
+                         "--port the test runs on the simulated unit and needs no gauge")
     results = run_sim(args.minutes, args.period_us, args.rig, args.modes)
     title = (f"thermal drift at 20 % PWM, {args.minutes:g} min, 25 degC ambient "
              f"(simulated, {args.rig} rig)")
