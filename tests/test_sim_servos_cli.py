@@ -73,3 +73,11 @@ def test_unknown_register_suggests_close_names():
     result = run_tfg("servo", "read", "--port", "/dev/null", "--id", "1", "TEMPERATURE")
     assert result.returncode == 2
     assert "PRESENT_TEMPERATURE" in result.stderr
+
+
+def test_writing_the_id_verifies_at_the_new_id(sim_servos):
+    # The servo answers at its new ID at once: reading back at the old one timed out.
+    result = run_tfg("servo", "write", "--port", sim_servos, "--id", "3", "ID", "9", "--json")
+    assert result.returncode == 0, result.stderr
+    assert json.loads(result.stdout) == {"ID": 9}
+    assert run_tfg("servo", "ping", "--port", sim_servos, "--id", "9").returncode == 0

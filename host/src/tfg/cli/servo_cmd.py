@@ -89,14 +89,35 @@ def _run_register(args: argparse.Namespace) -> int:
     cli_args.check_port(args.port, _PORT_HINT)
     if args.servo_command != "dump":
         reg = registers.register(args.register)  # a bad name fails before the port opens
+    if args.servo_command == "write":
+        rows = _write_and_verify(args, reg)
+        return _print_rows(args, rows)
     with DxlClient(args.port, args.baud) as client:
-        if args.servo_command == "write":
-            registers.write_register(client, args.id, reg.name, args.value)
-            rows = [(reg, registers.read_register(client, args.id, reg.name))]
-        elif args.servo_command == "read":
+        if args.servo_command == "read":
             rows = [(reg, registers.read_register(client, args.id, reg.name))]
         else:
             rows = registers.dump(client, args.id)
+    return _print_rows(args, rows)
+
+
+def _write_and_verify(args: argparse.Namespace, reg) -> list:
+    """WRITE, then read the register back where the servo now answers: a new ID answers at
+    that ID, a new BAUD_RATE at that rate."""
+    from tfg.dxl.control_table import BAUD_BPS
+    from tfg.servo import registers
+    from tfg.servo.client import DxlClient
+
+    with DxlClient(args.port, args.baud) as client:
+        registers.write_register(client, args.id, reg.name, args.value)
+        if reg.name not in ("ID", "BAUD_RATE"):
+            return [(reg, registers.read_register(client, args.id, reg.name))]
+    at_id = args.value if reg.name == "ID" else args.id
+    at_baud = BAUD_BPS[args.value] if reg.name == "BAUD_RATE" else args.baud
+    with DxlClient(args.port, at_baud) as client:
+        return [(reg, registers.read_register(client, at_id, reg.name))]
+
+
+def _print_rows(args: argparse.Namespace, rows) -> int:
     if args.json:
         output.emit({r.name: v for r, v in rows})
     else:
