@@ -81,3 +81,10 @@ def test_writing_the_id_verifies_at_the_new_id(sim_servos):
     assert result.returncode == 0, result.stderr
     assert json.loads(result.stdout) == {"ID": 9}
     assert run_tfg("servo", "ping", "--port", sim_servos, "--id", "9").returncode == 0
+
+
+def test_verbose_scan_says_each_rate_tried(sim_servos):
+    result = run_tfg("-v", "servo", "scan", "--port", sim_servos, "--bauds", "57600,1000000")
+    assert result.returncode == 0, result.stderr
+    assert "57600 bit/s: 2 servo(s) answered" in result.stderr
+    assert "1000000 bit/s: 0 servo(s) answered" in result.stderr

@@ -18,6 +18,7 @@ the firmware answers without executing it twice. Every error is one line of text
 
 from __future__ import annotations
 
+import logging
 import zlib
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, replace
@@ -29,6 +30,8 @@ from tfg.link.messages import PROTO_VERSION, SCHEMA_HASH, Err, Fault, GraspState
 from tfg.link.transport import Transport, TransportClosed
 from tfg.tactile.link_frames import ChunkAssembler
 from tfg.tactile.stream import TactileFrame
+
+log = logging.getLogger(__name__)
 
 TACTILE_FRAMES_KEPT = 256  # full tactile frames kept until tactile_frames() takes them
 KEEPALIVE_S = 0.25  # the firmware's host watchdog is 1 s: say we are here well within it
@@ -311,7 +314,9 @@ class Gripper:
         if not isinstance(ack, msgs.Ack):
             raise GripperError(f"{msg.SPEC.name}: unexpected reply {ack.SPEC.name}")
         if ack.err != Err.OK:
+            log.debug("%s refused: %s (detail %d)", msg.SPEC.name, Err(ack.err).name, ack.detail)
             raise CommandRefused(msg.SPEC.name, int(ack.err), ack.detail)
+        log.debug("%s applied (seq %d)", msg.SPEC.name, ack.cmd_seq)
         return ack
 
     # -- session -------------------------------------------------------------------------------
@@ -340,6 +345,8 @@ class Gripper:
         self.info = DeviceInfo(fw, r.proto_version, r.schema_hash, serial, r.calib_id,
                                r.model_hash, r.control_period_us, int(r.capabilities),
                                r.uptime_ms)
+        log.info("handshake: %s, firmware %s, schema 0x%08X, calibration %d, up %d ms",
+                 serial, fw, r.schema_hash, r.calib_id, r.uptime_ms)
         return self.info
 
     def _device_uptime_ms(self) -> int:
@@ -377,6 +384,8 @@ class Gripper:
         self._dec = FrameDecoder(Direction.TO_HOST)
         self._replies.clear()
         self.reconnects += 1
+        log.warning("%s came back: handshaking again (reconnect %d)", self._where(),
+                    self.reconnects)
         self._restore_pending = self._telemetry_cfg is not None
         r = self._hello()
         why = None

@@ -88,3 +88,17 @@ def test_grip_in_position_mode_is_refused_naming_the_true_mode_and_the_way_out(v
     assert tfg(["grip", "--port", vg.link, "--force", "2"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "in POSITION mode" in err[0] and "tfg mode force" in err[0], err
+
+
+def test_verbose_says_the_handshake_on_stderr_and_quiet_says_nothing(vg, capsys):
+    assert tfg(["info", "--port", vg.link]) == 0
+    assert capsys.readouterr().err == ""  # by default: results only
+    assert tfg(["-v", "info", "--port", vg.link]) == 0
+    out = capsys.readouterr()
+    assert "tfg: handshake: TFG-SIM-0001, firmware" in out.err
+    assert "TF-Gripper on" in out.out  # the result itself stays on stdout
+    assert tfg(["-vv", "mode", "force", "--port", vg.link]) == 0
+    assert "set_mode applied" in capsys.readouterr().err
+    assert tfg(["-q", "set-force", "5", "--port", vg.link]) == 2  # refused: still one line
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "GRASP_STATE" in err[0]

@@ -19,11 +19,14 @@ its 1 s watchdog, so every wait re-sends calib_drive every ``refresh_s``.
 
 from __future__ import annotations
 
+import logging
 import time
 from dataclasses import dataclass, field
 
 from tfg.calib.fit import Fit, fit_points
 from tfg.calib.record import check_table, unit_id_for
+
+log = logging.getLogger(__name__)
 
 #: Least hold of each step before the gauge is read (ms), as the simulated rig's.
 HOLD_MS = 200
@@ -215,11 +218,13 @@ def run_link(
     raw: list[tuple[int, float]] = []
     try:
         breakaway = measure_breakaway(dev)
+        log.info("breakaway: %d counts", breakaway)
         approach(dev, gauge_width_mm, touched or stalled(dev))
-        for pwm in pwms:
+        for k, pwm in enumerate(pwms, 1):
             dev.drive(pwm)
             dev.wait(hold_ms / 1000)
             raw.append((pwm, float(reader.read(pwm))))
+            log.info("step %d/%d: PWM %d -> %.3f N", k, len(pwms), pwm, raw[-1][1])
         temp_C = max(dev.state().servo_temp_C)
     finally:
         dev.off()

@@ -8,6 +8,7 @@ Exit codes: 0 ok, 1 the operation failed (e.g. a servo never answered),
 from __future__ import annotations
 
 import argparse
+import logging
 import os
 import sys
 
@@ -45,6 +46,10 @@ def build_parser() -> argparse.ArgumentParser:
         prog="tfg", description="TF-Gripper host toolchain (real board or simulation)."
     )
     parser.add_argument("--version", action="version", version=f"tfg {__version__}")
+    parser.add_argument("-v", "--verbose", action="count", default=0,
+                        help="say what is going on, on stderr (-v: steps, -vv: every exchange)")
+    parser.add_argument("-q", "--quiet", action="store_true",
+                        help="only errors on stderr")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     sim_cmd.add_parser(sub)
     servo_cmd.add_parser(sub)
@@ -60,9 +65,25 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _setup_logging(verbose: int, quiet: bool) -> None:
+    """The standard logging module on stderr: warnings by default, -v steps, -vv exchanges,
+    -q errors only. Results stay on stdout."""
+    level = logging.ERROR if quiet else (logging.WARNING, logging.INFO, logging.DEBUG)[
+        min(verbose, 2)]
+    root = logging.getLogger("tfg")
+    root.handlers.clear()
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter("tfg: %(message)s" if verbose < 2 else
+                                           "tfg %(name)s: %(message)s"))
+    root.addHandler(handler)
+    root.setLevel(level)
+    root.propagate = False
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    _setup_logging(args.verbose, args.quiet)
     try:
         rc = int(args.run(args) or 0)
         sys.stdout.flush()  # a closed pipe shows here, not at exit as a traceback

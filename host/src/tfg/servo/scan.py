@@ -3,9 +3,12 @@
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass
 
 from tfg.servo.client import DxlClient, ServoLinkError
+
+log = logging.getLogger(__name__)
 
 #: XL430 baud rates, most likely first: factory default, then our run rates.
 SCAN_ORDER_BPS = (57600, 2_000_000, 1_000_000, 4_000_000, 3_000_000, 115200, 9600, 4_500_000)
@@ -28,7 +31,9 @@ def scan(port: str, bauds_bps: tuple[int, ...] = SCAN_ORDER_BPS,
     with DxlClient(port, bauds_bps[0], timeout_s) as client:
         for baud in bauds_bps:
             client.set_baud(baud)
-            for reply in client.broadcast_ping():
+            replies = client.broadcast_ping()
+            log.info("%d bit/s: %d servo(s) answered", baud, len(replies))
+            for reply in replies:
                 found.append(FoundServo(reply.id, baud, reply.model, reply.firmware))
     if not found:
         tried = ", ".join(str(b) for b in bauds_bps)
