@@ -49,3 +49,13 @@ def test_no_grasp_beats_the_bound_and_the_record_is_strict_json(firmware_lib, tm
     assert doc["format"] == "tfg-force-bench/1" and doc["machine"]["cpus"] >= 1
     assert doc["grasps"][0]["kind"] == "tofu"
     assert "tofu" in path.with_suffix(".md").read_text()
+
+
+def test_the_bench_shows_its_grasps_unless_json(firmware_lib, capsys, monkeypatch):
+    from tfg.cli.main import main as tfg
+
+    args = ["bench", "force", "--samples", "1", "--kinds", "tofu", "--record-s", "0.5"]
+    assert tfg(args) == 0
+    assert "tfg: grasps: 1/1" in capsys.readouterr().err
+    assert tfg(args + ["--json"]) == 0
+    assert "grasps" not in capsys.readouterr().err

@@ -206,16 +206,18 @@ def _job(args):
 
 
 def run(kinds=KINDS, samples: int = 5, calib=None, protocol: Protocol = Protocol(),
-        jobs: int = 1) -> list[Grasp]:
-    """Every grasp of every kind (samples each), in order."""
+        jobs: int = 1, each=None) -> list[Grasp]:
+    """Every grasp of every kind (samples each), in order; each(results, n), if given, wraps
+    the stream of finished grasps (a progress display)."""
     work = [(k, i, calib, protocol) for k in kinds for i in range(samples)]
+    wrap = each or (lambda it, n: it)
     if jobs <= 1:
-        return [_job(w) for w in work]
+        return list(wrap((_job(w) for w in work), len(work)))
     from concurrent.futures import ProcessPoolExecutor
     from multiprocessing import get_context
 
     with ProcessPoolExecutor(jobs, mp_context=get_context("spawn")) as ex:
-        return list(ex.map(_job, work))
+        return list(wrap(ex.map(_job, work), len(work)))
 
 
 def _q(values, q):

@@ -56,13 +56,14 @@ class ModeResult:
 
 def run_sim(minutes: float = 20.0, period_us: int = 100_000, rig: str = "servo",
             modes: tuple[str, ...] = ("none", "sensor", "model"),
-            sample_s: float = 10.0) -> list[ModeResult]:
-    """The drift test on the simulated unit for each mode (simulated minutes)."""
+            sample_s: float = 10.0, each=None) -> list[ModeResult]:
+    """The drift test on the simulated unit for each mode (simulated minutes); each(items,
+    n), if given, wraps the modes' loop (a progress display)."""
     fd = require_hil_sim("hil_sim.scenarios.force_drift")
 
     table = fd.calibrate(rig)
     out = []
-    for mode in modes:
+    for mode in (each(modes, len(modes)) if each else modes):
         r = fd.run_mode(mode, table, rig=rig, minutes=minutes, period_us=period_us,
                         sample_s=sample_s)
         out.append(ModeResult(mode, r.target_N, r.start_N, r.end_N, r.end_drift_pct,

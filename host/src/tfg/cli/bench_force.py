@@ -48,8 +48,14 @@ def _run(args: argparse.Namespace) -> int:
     bench = require_hil_sim("hil_sim.scenarios.force_bench")
     rig = require_hil_sim("hil_sim.scenarios.grip_rig")
     calib = rig.load_calib(args.calib)
+    from tfg.cli import progress
+
+    def each(items, n):
+        return progress.steps(items, n, "grasps", enabled=not (args.json or args.quiet))
+
     protocol = bench.Protocol(record_s=args.record_s)
-    grasps = bench.run(tuple(args.kinds), args.samples, calib, protocol, jobs=args.jobs)
+    grasps = bench.run(tuple(args.kinds), args.samples, calib, protocol, jobs=args.jobs,
+                       each=each)
     summary = bench.summarise(grasps)
     if args.record is not None:
         command = "tfg " + " ".join(shlex.quote(a) for a in sys.argv[1:])

@@ -244,7 +244,12 @@ def _run_thermal(args: argparse.Namespace) -> int:
         # quietly ignore it.
         raise ValueError("--gauge and --gauge-port read a gripper on --port PORT; without "
                          "--port the test runs on the simulated unit and needs no gauge")
-    results = run_sim(args.minutes, args.period_us, args.rig, args.modes)
+    from tfg.cli import progress
+
+    def each(items, n):
+        return progress.steps(items, n, "thermal modes", enabled=not (args.json or args.quiet))
+
+    results = run_sim(args.minutes, args.period_us, args.rig, args.modes, each=each)
     title = (f"thermal drift at 20 % PWM, {args.minutes:g} min, 25 degC ambient "
              f"(simulated, {args.rig} rig)")
     png = plot_thermal(results, args.png, title)
