@@ -21,7 +21,7 @@ BLOCK_M = 0.030
 
 #: A lighter calibration than `tfg calib force` would run: dense where friction bends the
 #: line, sparse where it is straight (the plant is linear there).
-FAST_CALIB_PWMS = (7, 8, 10, 15, 30, 60, 120, 180, 230)
+FAST_CALIB_PWMS = (7, 8, 10, 15, 30, 60, 120, 180, 225)
 
 
 @pytest.fixture(scope="module")
@@ -162,3 +162,16 @@ def test_opening_runs_at_full_speed_when_no_speed_is_given():
     wait_state(rig, "IDLE", limit_ms=8000)
     assert (rig.now_ns - t0) / 1e9 < 4.0
     assert rig.fw.grip_status().width_um > 90_000
+
+
+@pytest.mark.parametrize("calib_kind", ["default", "unit"])
+def test_a_calibration_drive_at_its_clamp_stays_under_45_N(calib, calib_kind):
+    # 232 counts (the old clamp) pressed 45.76 N on the nominal simulated unit; the clamp is
+    # the PWM that presses 45 N on it, with the built-in table and with the unit's own.
+    rig = block_rig(calib if calib_kind == "unit" else None)
+    assert rig.fw.calib_drive(300, 300) == 0  # accepted; the controller clamps what it sends
+    for _ in range(30):
+        rig.run_ms(100)
+        rig.fw.calib_drive(300, 300)  # the host re-sends within its watchdog
+    assert rig.fw.grip_status().state_name == "CALIBRATING"
+    assert rig.mean_force_N(50) <= 45.0

@@ -15,5 +15,7 @@
 #define TFG_LIMIT_PWM_FULL_SCALE 885
 /// most PWM any calibration point or calibration drive may use (34 %) (count)
 #define TFG_LIMIT_PWM_ABS_MAX 300
+/// PWM that presses 45 N on the reference build at 25 degC (every mode's clamp) (count)
+#define TFG_LIMIT_PWM_45N_NOMINAL 227
 
 #endif

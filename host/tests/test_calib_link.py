@@ -96,7 +96,7 @@ def test_calib_drive_is_clamped_and_stops_when_the_host_falls_silent() -> None:
     g.wait(0.1)
     g.calib_drive(300, 300)
     g.wait(0.05)
-    assert 0 < max(g.state().goal_pwm) <= 232  # the firmware's 45 N clamp
+    assert 0 < max(g.state().goal_pwm) <= 227  # the firmware's 45 N clamp
     t.advance(1.5)  # nothing sent: the host watchdog ends the drive
     g.wait(0.05)
     assert g.state().goal_pwm == (0, 0)

@@ -13,7 +13,7 @@ from tfg.calib.gauges import ManualGauge
 from tfg.calib.record import load_calibration
 from tfg.cli.main import main
 
-COARSE = (8, 12, 30, 90, 160, 230)
+COARSE = (8, 12, 30, 90, 160, 225)
 
 
 def _firmware_or_skip() -> None:
@@ -75,7 +75,7 @@ def test_cli_writes_file_and_plot_and_prints_the_numbers(tmp_path: Path, capsys)
     _firmware_or_skip()
     out, png = tmp_path / "u.json", tmp_path / "u.png"
     rc = main(["calib", "force", "--sim", "--unit", "u1", "--out", str(out), "--plot", str(png),
-               "--pwm", "8,30,120,230"])
+               "--pwm", "8,30,120,225"])
     text = capsys.readouterr().out
     assert rc == 0
     assert "N RMS" in text and "simulated time" in text and "read back identical" in text
@@ -93,7 +93,7 @@ def test_manual_gauge_typo_readings_are_flagged_point_by_point(tmp_path: Path) -
     flags = {p["pwm_counts"]: p["flags"] for p in res.doc["points"]}
     assert flags[12] == ["negative"]
     assert flags[90] == ["decreasing"]
-    assert [p["pwm_counts"] for p in res.doc["table"]] == [8, 30, 160, 230]
+    assert [p["pwm_counts"] for p in res.doc["table"]] == [8, 30, 160, 225]
 
 
 def test_cli_without_sim_says_what_is_missing(capsys) -> None:
@@ -109,7 +109,7 @@ def test_cli_manual_gauge_reads_stdin_and_reports_flagged_steps(tmp_path: Path, 
     # 25 N at PWM 90 is a misread (the line through its neighbours gives ~17.5 N).
     monkeypatch.setattr(sys, "stdin", io.StringIO("1.2\n2.0\n5.6\n25.0\n31.0\n45.0\n"))
     rc = main(["calib", "force", "--sim", "--unit", "typed", "--gauge", "manual",
-               "--out", str(tmp_path / "t.json"), "--pwm", "8,12,30,90,160,230"])
+               "--out", str(tmp_path / "t.json"), "--pwm", "8,12,30,90,160,225"])
     text = capsys.readouterr().out
     assert rc == 0
     assert text.count("gauge reading in N?") == 6
@@ -148,3 +148,11 @@ def test_cli_serial_gauge_port_rules_are_one_line_each(capsys) -> None:
     assert "pseudo-terminal" in capsys.readouterr().err
     assert main(["calib", "force", "--sim", "--unit", "u1", "--gauge-port", "/dev/ttyUSB1"]) == 2
     assert "for --gauge serial" in capsys.readouterr().err
+
+
+def test_a_step_above_the_firmwares_45_N_pwm_is_refused_before_anything_moves(capsys):
+    from tfg.cli.main import main
+
+    assert main(["calib", "force", "--sim", "--unit", "u1", "--pwm", "8,30,120,240"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "240 above the firmware's 45 N PWM (227 counts)" in err[0], err

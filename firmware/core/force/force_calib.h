@@ -29,11 +29,13 @@
 #define FORCE_PWM_ABS_MAX                                                                          \
     TFG_LIMIT_PWM_ABS_MAX ///< PWM no table may need for its top point (counts)
 // 45 N * 8.5 mm / 1.5 N*m * 885 = 225.7, plus 2.3 counts of friction (the 0.45 N floor),
-// plus 4 counts (2 %, the force accuracy asked for) for a motor weaker than the datasheet's:
-// the simulated unit needs 230. The controller clamps every mode to it (scaled up only as
-// far as the housing sensor shows the copper warmer), so a table that under-reports force
-// cannot lead more than ~2 % past 45 N either; a unit's own table clamps tighter.
-#define FORCE_PWM_45N_NOMINAL 232 ///< PWM for 45 N on the reference build at 25 degC (counts)
+// rounded down: 227 presses 44.95 N on the nominal unit (the simulated one measures 0.2 N
+// per count over the 0.45 N floor). The controller clamps every mode to it (scaled up only
+// as far as the housing sensor shows the copper warmer), so no table, and no calibration
+// drive, takes a nominal unit past 45 N; a unit's own table clamps tighter. A motor weaker
+// than the datasheet's then tops out just under 45 N; a stronger one still needs its own
+// table to be held to 45 N.
+#define FORCE_PWM_45N_NOMINAL TFG_LIMIT_PWM_45N_NOMINAL ///< PWM for 45 N, reference build (counts)
 #define FORCE_PWM_45N_REF_dC 250  ///< temperature of FORCE_PWM_45N_NOMINAL (0.1 degC)
 #define FORCE_PWM_Q 8             ///< fractional bits of Q8 PWM values
 

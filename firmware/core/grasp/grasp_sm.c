@@ -305,8 +305,11 @@ static void step_contact(grasp_sm_t *sm, const grasp_in_t *in)
         grasp_enter(sm, GRASP_NO_PART, GRASP_WHY_MIN_WIDTH, 0u);
         return;
     }
+    // A set-point under the target is still ramping, unless it is all the controller can
+    // give (the table's top, the ceiling): a unit whose table ends under 45 N holds there.
+    bool capped = (in->ctrl_limits & FORCE_LIM_CEILING) != 0u;
     bool ramping = in->now_us - sm->since_us < relax_us(sm) || (in->ctrl_limits & FORCE_LIM_SLEW) ||
-                   in->setpoint_mN < sm->target_mN;
+                   (in->setpoint_mN < sm->target_mN && !capped);
     bool settled = !ramping && !sm->frozen && both_at_rest(sm, in);
     if (sm->frozen && !(in->ctrl_limits & FORCE_LIM_SLEW) && both_at_rest(sm, in)) {
         settled = true; // held where the host left it: that is the force now

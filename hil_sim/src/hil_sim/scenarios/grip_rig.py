@@ -34,9 +34,9 @@ PULLEY_RADIUS_M = TRAVEL_UM_PER_REV * 1e-6 / (2.0 * math.pi)
 WIDTH_OPEN_UM = 95000
 POS_OPEN = 200
 #: PWM steps of the quick calibration (counts): dense at the bottom where friction bends it,
-#: topping out under the firmware's datasheet 45 N PWM (232 at 25 degC), which caps even the
+#: topping out under the firmware's datasheet 45 N PWM (227 at 25 degC), which caps even the
 #: calibration drive.
-CALIB_PWMS = (7, 8, 9, 10, 12, 15, 20, 30, 45, 65, 90, 120, 150, 180, 210, 230)
+CALIB_PWMS = (7, 8, 9, 10, 12, 15, 20, 30, 45, 65, 90, 120, 150, 180, 210, 225)
 
 
 def _prepare_nvm(fw: GripFirmware, calib: CalibTable | None, keep: bool) -> None:

@@ -208,6 +208,9 @@ def run_link(
     """The procedure on dev. reader.read(pwm) -> N once the step is held; touched(): the
     approach's contact test (default: the fingers stall); geometry: the active record's
     pos_open_counts / travel_um_per_rev / width_open_um, kept."""
+    from tfg.calib.procedure import check_steps
+
+    check_steps(pwms)  # before anything moves
     t0 = dev.clock()
     st = dev.state()
     if st.mode != "FORCE" or st.grasp_state != "IDLE":

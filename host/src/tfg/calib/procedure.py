@@ -20,7 +20,7 @@ from tfg.link.calib_table import CalibTable
 
 #: Default PWM steps (counts): the rig's list, dense where friction bends the map.
 DEFAULT_PWMS: tuple[int, ...] = (7, 8, 9, 10, 12, 15, 20, 30, 45, 65, 90, 120, 150, 180, 210,
-                                 230)
+                                 225)
 #: Least hold of each step before the gauge is read (ms of simulated time).
 HOLD_MS = 200
 
@@ -83,6 +83,18 @@ class BoardOnPty:
         os.close(self.slave)
 
 
+def check_steps(pwms: tuple[int, ...]) -> None:
+    """ValueError (one line) unless every PWM step is one the firmware drives as asked: at
+    most its 45 N PWM (the clamp of every mode, the calibration drive included)."""
+    from tfg.link.messages import PWM_45N_NOMINAL
+
+    over = [p for p in pwms if p > PWM_45N_NOMINAL]
+    if over:
+        raise ValueError(f"PWM step(s) {', '.join(map(str, over))} above the firmware's 45 N "
+                         f"PWM ({PWM_45N_NOMINAL} counts), which clamps them: use steps up to "
+                         f"{PWM_45N_NOMINAL}")
+
+
 def run_sim(unit: str, pwms: tuple[int, ...] = DEFAULT_PWMS, gauge: str = "sim",
             manual=None, seed: int = 1, gauge_unit: str = "N") -> Result:
     """The whole procedure on a fresh simulated gripper. gauge: "sim" (the simulated
@@ -90,6 +102,7 @@ def run_sim(unit: str, pwms: tuple[int, ...] = DEFAULT_PWMS, gauge: str = "sim",
     read through SerialGauge exactly as a real board on a serial port) or "manual"
     (manual: a ManualGauge asked at each step). gauge_unit: what the simulated board
     prints, "N" or "g" (grams-force), read back in the same unit."""
+    check_steps(pwms)
     PlantRig = require_hil_sim("hil_sim.scenarios.grip_rig").PlantRig
     if gauge not in ("sim", "serial", "manual"):
         raise ValueError(f"gauge {gauge!r} is not sim, serial or manual")

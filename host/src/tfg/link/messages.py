@@ -19,9 +19,9 @@ from tfg.link.codec import F, LinkError, Message, MsgClass, MsgSpec
 
 PROTO_VERSION = 1
 """Protocol version in every frame header and in the handshake."""
-SCHEMA_HASH = 0xAA72F93E
+SCHEMA_HASH = 0x0413D91B
 """First 4 bytes (little-endian) of SCHEMA_SHA256: the handshake compares it."""
-SCHEMA_SHA256 = "3ef972aa827f6a1042adfb27e2a58de8c926f90595e9e3cf211007d3f0b31fe8"
+SCHEMA_SHA256 = "1bd91304b4b5db2e8381795e04362353f6de66bfa67b146be0c52914feef4aed"
 """SHA-256 of the canonical JSON of the schema's wire content (not its doc strings)."""
 MAX_PAYLOAD = 320
 """Longest payload of any frame (bytes)."""
@@ -35,6 +35,8 @@ PWM_FULL_SCALE = 885
 """XL430 Goal PWM for 100 % duty (control table) (count)."""
 PWM_ABS_MAX = 300
 """most PWM any calibration point or calibration drive may use (34 %) (count)."""
+PWM_45N_NOMINAL = 227
+"""PWM that presses 45 N on the reference build at 25 degC (every mode's clamp) (count)."""
 FRAMING_DELIM = 0
 """frame delimiter byte (count)."""
 FRAMING_HEADER_LEN = 9
@@ -52,6 +54,7 @@ LIMITS: dict[str, int] = {
     "min_force_mN": MIN_FORCE_mN,
     "pwm_full_scale": PWM_FULL_SCALE,
     "pwm_abs_max": PWM_ABS_MAX,
+    "pwm_45N_nominal": PWM_45N_NOMINAL,
 }
 """The schema's [limits] by name (raw units: the suffix of the name)."""
 
@@ -1136,6 +1139,7 @@ __all__ = [
     "MsgClass",
     "Open",
     "PROTO_VERSION",
+    "PWM_45N_NOMINAL",
     "PWM_ABS_MAX",
     "PWM_FULL_SCALE",
     "Ping",
