@@ -36,8 +36,8 @@
 // than the datasheet's then tops out just under 45 N; a stronger one still needs its own
 // table to be held to 45 N.
 #define FORCE_PWM_45N_NOMINAL TFG_LIMIT_PWM_45N_NOMINAL ///< PWM for 45 N, reference build (counts)
-#define FORCE_PWM_45N_REF_dC 250  ///< temperature of FORCE_PWM_45N_NOMINAL (0.1 degC)
-#define FORCE_PWM_Q 8             ///< fractional bits of Q8 PWM values
+#define FORCE_PWM_45N_REF_dC 250 ///< temperature of FORCE_PWM_45N_NOMINAL (0.1 degC)
+#define FORCE_PWM_Q 8            ///< fractional bits of Q8 PWM values
 
 // Bounds on a table segment's slope. The datasheet gives ~200 mN per count (1.5 N*m
 // stall torque at 885 counts over an 8.5 mm pulley); a table outside half to twice that
