@@ -49,8 +49,9 @@ test-c:
 	ctest --test-dir build/stm32 --output-on-failure
 	ctest --test-dir build/fuzz --output-on-failure -R fuzz
 
+# Both tiers: a plain `pytest` leaves out the tests marked slow (pytest.ini).
 test-python:
-	$(VENV)/bin/pytest -q host/tests hil_sim/tests tests
+	$(VENV)/bin/pytest -q -m "slow or not slow" host/tests hil_sim/tests tests
 
 # Every generated file against its generator: exit 1 names the stale file and the command.
 gen-check:
