@@ -15,30 +15,21 @@
 _Static_assert(FORCE_CALIB_REC_BYTES <= LINK_SRV_CALIB_MAX_BYTES, "record fits the link buffer");
 _Static_assert(HAL_SYS_UID_BYTES == LINK_HELLO_REPLY_UNIT_SERIAL_COUNT, "serial is the MCU UID");
 // The grasp states travel as they are: the schema's enum and the state machine's must agree.
-#define LINK_APP_SAME(a, b) ((int)(a) == (int)(b))
-_Static_assert(LINK_APP_SAME(GRASP_IDLE, LINK_GRASP_STATE_IDLE),
-               "grasp state IDLE: grasp_sm.h vs schema");
-_Static_assert(LINK_APP_SAME(GRASP_OPENING, LINK_GRASP_STATE_OPENING),
-               "grasp state OPENING: grasp_sm.h vs schema");
-_Static_assert(LINK_APP_SAME(GRASP_CLOSING, LINK_GRASP_STATE_CLOSING),
-               "grasp state CLOSING: grasp_sm.h vs schema");
-_Static_assert(LINK_APP_SAME(GRASP_CONTACT, LINK_GRASP_STATE_CONTACT),
-               "grasp state CONTACT: grasp_sm.h vs schema");
-_Static_assert(LINK_APP_SAME(GRASP_HOLDING, LINK_GRASP_STATE_HOLDING),
-               "grasp state HOLDING: grasp_sm.h vs schema");
-_Static_assert(LINK_APP_SAME(GRASP_SLIP, LINK_GRASP_STATE_SLIP),
-               "grasp state SLIP: grasp_sm.h vs schema");
-_Static_assert(LINK_APP_SAME(GRASP_PART_LOST, LINK_GRASP_STATE_PART_LOST),
-               "grasp state PART_LOST: grasp_sm.h vs schema");
-_Static_assert(LINK_APP_SAME(GRASP_NO_PART, LINK_GRASP_STATE_NO_PART),
-               "grasp state NO_PART: grasp_sm.h vs schema");
-_Static_assert(LINK_APP_SAME(GRASP_RELEASING, LINK_GRASP_STATE_RELEASING),
-               "grasp state RELEASING: grasp_sm.h vs schema");
-_Static_assert(LINK_APP_SAME(GRASP_FAULT, LINK_GRASP_STATE_FAULT),
-               "grasp state FAULT: grasp_sm.h vs schema");
-_Static_assert(LINK_APP_SAME(GRASP_CALIBRATING, LINK_GRASP_STATE_CALIBRATING),
-               "grasp state CALIBRATING: grasp_sm.h vs schema");
-_Static_assert(LINK_APP_SAME(LINK_GRASP_STATE_COUNT, GRASP_CALIBRATING + 1),
+#define LINK_APP_SAME(name)                                                                        \
+    _Static_assert((int)GRASP_##name == (int)LINK_GRASP_STATE_##name,                              \
+                   "grasp state " #name ": grasp_sm.h vs schema");
+LINK_APP_SAME(IDLE)
+LINK_APP_SAME(OPENING)
+LINK_APP_SAME(CLOSING)
+LINK_APP_SAME(CONTACT)
+LINK_APP_SAME(HOLDING)
+LINK_APP_SAME(SLIP)
+LINK_APP_SAME(PART_LOST)
+LINK_APP_SAME(NO_PART)
+LINK_APP_SAME(RELEASING)
+LINK_APP_SAME(FAULT)
+LINK_APP_SAME(CALIBRATING)
+_Static_assert((int)LINK_GRASP_STATE_COUNT == (int)GRASP_CALIBRATING + 1,
                "the schema has extra grasp states");
 _Static_assert(LINK_CALIB_DRIVE_PWM_COUNT == FORCE_N_FINGERS, "one calib_drive PWM per finger");
 _Static_assert(LINK_THERMAL_MODE_MODEL == (int)FORCE_THERMAL_MODEL &&
