@@ -125,3 +125,16 @@ def test_start_time_sets_the_conversion_grid():
     cell = LoadCell(rng=0, t0_ns=2 * S)
     feed(cell, 1.0, 0.25, t0_ns=2 * S)
     assert [t for t, _ in cell.take()] == [2 * S + 100_000_000, 2 * S + 200_000_000]
+
+
+def test_a_tare_taken_under_load_leaves_every_reading_low_by_that_load():
+    quiet = LoadCellParams(noise_N_rms_10Hz=0.0)
+    readings = {}
+    for tare_error in (0.0, 0.04):
+        cell = LoadCell(quiet.__class__(**{**quiet.__dict__, "tare_error_N": tare_error}), rng=0)
+        board = HX711Board(cell, tare_samples=2, decimals=4)
+        t = feed(cell, 0.0, 0.25)
+        feed(cell, 3.0, 0.5, t0_ns=t)
+        readings[tare_error] = float(board.lines()[-1][1])
+    assert readings[0.0] == pytest.approx(3.0, abs=2e-4)
+    assert readings[0.0] - readings[0.04] == pytest.approx(0.04, abs=2e-4)

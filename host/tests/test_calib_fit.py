@@ -73,3 +73,20 @@ def test_steps_must_rise_in_pwm() -> None:
 def test_too_few_usable_readings_is_an_error() -> None:
     with pytest.raises(ValueError, match="usable readings"):
         fit_points([(10, -1.0), (20, 3.0)])
+
+
+def test_stick_slip_steps_at_the_bottom_are_left_out_as_friction_band() -> None:
+    # The readings of a unit with three times the chain friction (hil_sim unit 0): the
+    # step at PWM 7 sticks, so 7 -> 8 rises 0.46 N per count, more than any motor can.
+    readings = [(7, 0.378), (8, 0.841), (9, 1.092), (10, 1.343), (12, 1.848), (15, 2.599),
+                (20, 3.859), (45, 10.138)]
+    fit = fit_points(readings)
+    assert [p.pwm_counts for p in fit.flagged] == [7]
+    assert fit.points[0].flags == ["friction_band"]
+    assert fit.table[0][0] == 8
+    assert fit.pwm_running_counts == 4  # from the 0.25 N per count line through 8..10
+
+
+def test_a_steep_bottom_is_kept_when_no_map_would_be_left_without_it() -> None:
+    fit = fit_points([(7, 0.3), (8, 0.8)])  # the stored-table check then refuses it
+    assert fit.points[0].used and fit.table[0][0] == 7

@@ -61,6 +61,9 @@ class LoadCellParams:
     """Zero-load output (counts): bridge imbalance. Assumption."""
     gain_error_frac: float = 0.0
     """True sensitivity / rated - 1 (1). Set it to test a miscalibrated reference."""
+    tare_error_N: float = 0.0
+    """Force on the cell while a board tares it (N): the block resting on a pad, say.
+    Every tared reading is then low by it. Set it to test a mis-tared reference."""
 
     @property
     def counts_per_N(self) -> float:
@@ -174,7 +177,8 @@ class HX711Board:
             if self.tare_counts is None:
                 self._tare_acc.append(counts)
                 if len(self._tare_acc) >= self.tare_samples:
-                    self.tare_counts = sum(self._tare_acc) / len(self._tare_acc)
+                    self.tare_counts = (sum(self._tare_acc) / len(self._tare_acc)
+                                        + self.cell.p.tare_error_N * self.cell.p.counts_per_N)
                 continue
             value = (counts - self.tare_counts) / self.scale
             out.append((t_ns, format_line(value, self.decimals, self.eol)))

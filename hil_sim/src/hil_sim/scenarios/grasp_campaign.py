@@ -47,6 +47,10 @@ from tfg.link.calib_table import CalibTable
 
 #: Failure kinds, in the order they are reported.
 FAILURES = ("no_hold", "slip", "drop", "over_deformation", "break", "spill", "not_detached")
+#: HOLDING is honest when the true force is within this share of the target (1) ...
+HOLD_BAND = 0.05
+#: ... or within this much of it, whichever is more (N).
+HOLD_BAND_FLOOR_N = 0.1
 #: The deliberate damage case: a chip closed on at this force (mN) must break.
 CHIP_BREAK_mN = 3000
 
@@ -88,10 +92,18 @@ class Trial:
     end_state: str
     """Firmware state at the end (HOLDING, SLIP, PART_LOST, ...)."""
     failures: list[str] = field(default_factory=list)
+    holding_N: float = float("nan")
+    """True squeeze when the firmware said HOLDING (N); nan if it never did."""
 
     @property
     def held(self) -> bool:
         return not self.failures
+
+    @property
+    def in_band(self) -> bool:
+        """HOLDING was said with the true force within the band of the target."""
+        return abs(self.holding_N - self.target_N) <= max(HOLD_BAND_FLOOR_N,
+                                                          HOLD_BAND * self.target_N)
 
 
 def object_for(kind: str, index: int, seed: int = 0):
@@ -108,14 +120,17 @@ def _failures(out, kind: str) -> list[str]:
 
 
 def run_trial(obj, calib: CalibTable | None, target_mN: int | None = None,
-              protocol: Protocol = Protocol(), index: int = 0) -> Trial:
+              protocol: Protocol = Protocol(), index: int = 0, unit=None) -> Trial:
     """One close-and-hold of obj through the firmware; calib None = the firmware's default
-    table (nothing stored), else that table stored as if `tfg calib force` had put it."""
+    table (nothing stored), else that table stored as if `tfg calib force` had put it;
+    unit: the gripper (``hil_sim.plant.units.Unit``), default the reference build."""
     from hil_sim.scenarios.grip_rig import PlantRig
 
     p = protocol
     target = int(round(obj.window_mid_N * 1000)) if target_mN is None else int(target_mN)
-    rig = PlantRig(obj, jaw_width_m=obj.width_m + 2 * p.gap_m, calib=calib, tactile=p.tactile)
+    build = {} if unit is None else {"params": unit.params, "servo_base": unit.servo_base}
+    rig = PlantRig(obj, jaw_width_m=obj.width_m + 2 * p.gap_m, calib=calib, tactile=p.tactile,
+                   **build)
     rig.start()  # refuses to go on if the firmware did not take calib
     t0 = rig.now_ns
     rc = rig.fw.grasp(target)
@@ -124,9 +139,10 @@ def run_trial(obj, calib: CalibTable | None, target_mN: int | None = None,
     state = "CLOSING"
     t_end = t0 + int(p.settle_limit_s * 1e9)
     while state in ("CLOSING", "CONTACT") and rig.now_ns < t_end:
-        rig.run_ms(10)
+        rig.run_ms(1)
         state = rig.fw.grip_status().state_name
     t_hold = (rig.now_ns - t0) / 1e9 if state == "HOLDING" else float("nan")
+    holding_N = rig.true_force_N() if state == "HOLDING" else float("nan")
     rig.run_ms(p.table_hold_s * 1000)
     peak = rig.plant.outcome().peak_force_N
     failures = [] if state == "HOLDING" else ["no_hold"]
@@ -146,7 +162,7 @@ def run_trial(obj, calib: CalibTable | None, target_mN: int | None = None,
     t_N = target / 1000
     return Trial(obj.kind, index, t_N, obj.width_m * 1e3, state, t_hold, peak,
                  100.0 * (peak - t_N) / t_N, end_force, rig.fw.grip_status().state_name,
-                 failures)
+                 failures, holding_N)
 
 
 def _job(args: tuple) -> Trial:
@@ -186,6 +202,8 @@ class KindSummary:
     t_holding_mean_s: float
     end_error_max_N: float
     """Largest |end force - target| among the held trials (N)."""
+    in_band: int = 0
+    """Trials whose HOLDING came with the true force in the band (count)."""
 
     @property
     def held_pct(self) -> float:
@@ -203,18 +221,22 @@ def summarise(trials: list[Trial]) -> list[KindSummary]:
             kind, len(ts), len(held), {f: fails[f] for f in FAILURES if fails[f]},
             max(t.overshoot_pct for t in ts), sum(t.overshoot_pct for t in ts) / len(ts),
             sum(times) / len(times) if times else float("nan"),
-            max((abs(t.end_force_N - t.target_N) for t in held), default=float("nan"))))
+            max((abs(t.end_force_N - t.target_N) for t in held), default=float("nan")),
+            sum(t.in_band for t in ts)))
     return out
 
 
 def report_lines(summary: list[KindSummary], chip: list[Trial] | None) -> list[str]:
     lines = ["type         n  held %  failures                 overshoot max / mean %  "
-             "to HOLDING s  end error max N"]
+             "to HOLDING s  end error max N  HOLDING in band %"]
     for s in summary:
         fails = ", ".join(f"{k} {v}" for k, v in s.failures.items()) or "-"
         lines.append(f"{s.kind:11s} {s.n:3d} {s.held_pct:7.1f}  {fails:24s} "
                      f"{s.overshoot_max_pct:+8.1f} / {s.overshoot_mean_pct:+6.1f}     "
-                     f"{s.t_holding_mean_s:9.2f}  {s.end_error_max_N:10.3f}")
+                     f"{s.t_holding_mean_s:9.2f}  {s.end_error_max_N:10.3f}  "
+                     f"{100.0 * s.in_band / s.n:12.0f}")
+    lines.append(f"in band: the true force within max({HOLD_BAND_FLOOR_N} N, "
+                 f"{100 * HOLD_BAND:g} %) of the target when the firmware said HOLDING")
     if chip is not None:
         broken = sum("break" in t.failures for t in chip)
         peak = max(t.peak_N for t in chip)

@@ -19,6 +19,9 @@ NOISY_ABS_N = 0.5
 NOISY_REL = 0.03
 #: Readings at or under this (N) lie below the friction floor: no force yet.
 FLOOR_N = 0.05
+#: Steepest map a motor can make (N per PWM count): the stored table's own bound
+#: (tfg.calib.record.SLOPE_MAX_N, firmware FORCE_CALIB_SLOPE_MAX_mN).
+MOTOR_SLOPE_MAX_N = 0.400
 
 
 @dataclass
@@ -92,6 +95,22 @@ def _interp(pwms: list[int], forces: list[float], pwm: int) -> float:
     return fa + (fb - fa) * (pwm - pa) / (pb - pa)
 
 
+def _flag_friction_band(points: list[Point]) -> None:
+    # Just above the running friction a finger sticks and slips: a low step presses less
+    # than the line through the steps above it says, so the bottom of the map rises faster
+    # than the motor's torque constant allows (a unit with much chain friction shows it).
+    # The firmware's map runs linear from the running friction to the first point anyway:
+    # leave such steps out, flagged, while the steps above them still make a map.
+    while True:
+        used = [p for p in points if p.used]
+        if len(used) < 3:
+            return
+        a, b = used[0], used[1]
+        if (b.force_N - a.force_N) / (b.pwm_counts - a.pwm_counts) <= MOTOR_SLOPE_MAX_N:
+            return
+        a.flags.append("friction_band")
+
+
 def _fit_used(points: list[Point]) -> None:
     # The table is the isotonic fit of every used reading. A point's residual is taken
     # against the fit of the OTHER readings (leave one out): the isotonic fit passes
@@ -119,6 +138,7 @@ def fit_points(readings: list[tuple[int, float]]) -> Fit:
         raise ValueError("calibration steps must have strictly increasing PWM")
     points = [Point(int(pwm), float(f)) for pwm, f in readings]
     _flag_sense(points)
+    _flag_friction_band(points)
     _fit_used(points)
     # An outlier also spoils its neighbours' leave-one-out residuals: flag the worst
     # reading beyond the limit, refit, repeat.

@@ -36,11 +36,11 @@ class Result:
     sim_duration_s: float
 
 
-def sim_gauge_for(rig, seed: int = 1, unit: str = "N"):
+def sim_gauge_for(rig, seed: int = 1, unit: str = "N", cell_params=None):
     """A simulated 5 kg load cell + HX711 board on rig's plant: (cell, board, the board
-    read as a line stream)."""
+    read as a line stream); cell_params: its LoadCellParams (default the nominal cell)."""
     plant = require_hil_sim("hil_sim.plant")
-    cell = plant.LoadCell(rng=seed)
+    cell = plant.LoadCell(cell_params, rng=seed)
     cell.attach(rig.plant)
     board = plant.HX711Board(cell, tare_samples=5, unit=unit)
     gauge = LineGauge(board.read, lambda s: rig.run_ms(s * 1000.0), unit=unit)
@@ -96,20 +96,26 @@ def check_steps(pwms: tuple[int, ...]) -> None:
 
 
 def run_sim(unit: str, pwms: tuple[int, ...] = DEFAULT_PWMS, gauge: str = "sim",
-            manual=None, seed: int = 1, gauge_unit: str = "N") -> Result:
+            manual=None, seed: int = 1, gauge_unit: str = "N", plant=None) -> Result:
     """The whole procedure on a fresh simulated gripper. gauge: "sim" (the simulated
     HX711 board's lines read directly), "serial" (the same board on a pseudo-terminal,
     read through SerialGauge exactly as a real board on a serial port) or "manual"
     (manual: a ManualGauge asked at each step). gauge_unit: what the simulated board
-    prints, "N" or "g" (grams-force), read back in the same unit."""
+    prints, "N" or "g" (grams-force), read back in the same unit. plant: a sampled unit
+    (``hil_sim.plant.units.Unit``: its params, servo_base and load_cell), default the
+    reference build with a nominal load cell."""
     check_steps(pwms)
     PlantRig = require_hil_sim("hil_sim.scenarios.grip_rig").PlantRig
     if gauge not in ("sim", "serial", "manual"):
         raise ValueError(f"gauge {gauge!r} is not sim, serial or manual")
-    rig = PlantRig(jaw_width_m=0.026, tactile=False)  # the load cell is the reference
+    # The load cell is the reference: the pads' tactile scan is not needed.
+    rig = (PlantRig(jaw_width_m=0.026, tactile=False) if plant is None else
+           PlantRig(jaw_width_m=0.026, tactile=False, params=plant.params,
+                    servo_base=plant.servo_base))
     rig.start()
     t0_ns = rig.now_ns
-    cell, board, line_gauge = sim_gauge_for(rig, seed, gauge_unit)
+    cell, board, line_gauge = sim_gauge_for(rig, seed, gauge_unit,
+                                            None if plant is None else plant.load_cell)
     pty = None
     reader = {"sim": line_gauge, "manual": manual}.get(gauge)
     if gauge == "serial":
@@ -155,6 +161,12 @@ def _procedure(rig, t0_ns: int, unit: str, pwms: tuple[int, ...], gauge: str, ce
         # The rig's friction estimate needs two rising positive readings at the bottom.
         raise ValueError(f"readings {raw} have no two rising positive steps to fit") from None
     sim_s = (rig.now_ns - t0_ns) / 1e9
+    # The jaw geometry is not measured: kept from the active record, as over the link
+    # (a unit's pulley and horn spread shows in its widths, not in its force map).
+    active = CalibTable.decode(rig.fw.calib_get())
+    measured.pos_open_counts = active.pos_open_counts
+    measured.travel_um_per_rev = active.travel_um_per_rev
+    measured.width_open_um = active.width_open_um
     fit = fit_points(raw)
     running = fit.pwm_running_counts
     breakaway = max(measured.pwm_breakaway, running)

@@ -7,7 +7,7 @@ import argparse
 
 from tfg._sim import require_hil_sim
 from tfg.cli import args as cli_args
-from tfg.cli import bench_force, bench_nn, output, train_cmd
+from tfg.cli import bench_force, bench_nn, bench_units, output, train_cmd
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -25,6 +25,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     bus.set_defaults(run=_run_bus)
     bench_nn.add_parser(bench_sub)
     bench_force.add_parser(bench_sub)
+    bench_units.add_parser(bench_sub)
     train_cmd.add_bench_parser(bench_sub)
     faults = bench_sub.add_parser(
         "bus-faults", help="bus cycles with injected wire faults, checked against the truth",
