@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
 from hil_sim.scenarios import unit_campaign as uc
@@ -75,3 +76,18 @@ def test_a_unit_whose_calibration_is_refused_says_why(monkeypatch, firmware_lib)
     monkeypatch.setattr(proc, "run_sim", refuse)
     table, at_clamp, why = uc.calibrate(uc.sample_unit(0, 0), seed=1)
     assert table is None and math.isnan(at_clamp) and "usable map" in why
+
+
+@pytest.mark.slow
+def test_a_strong_unit_is_calibrated_up_to_45_N_and_no_further(firmware_lib):
+    # Unit 0 of seed 0: torque constant x1.15, winding resistance x0.92, so its motor
+    # presses ~25 % more per count than the reference build's: 45 N near PWM 185.
+    from tfg.calib.procedure import run_sim
+
+    unit = uc.sample_unit(np.random.default_rng((0, 7919, 0)), 0)
+    assert unit.factors["torque_constant_factor"] / unit.factors["resistance_factor"] > 1.2
+    res = run_sim(unit.name, plant=unit, seed=5)
+    readings = [(p["pwm_counts"], p["force_N"]) for p in res.doc["points"]]
+    assert readings[-1][1] >= 45.0 and readings[-1][0] < 225
+    assert all(f < 45.0 for _, f in readings[:-1])
+    assert readings[-1][1] < 45.0 + 0.3 * 30  # one step of at most 30 counts past it

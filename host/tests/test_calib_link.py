@@ -298,3 +298,20 @@ def test_manual_gauge_over_the_link_finds_the_gauge_by_the_fingers_stalling() ->
     assert res.raw == [(10, 1.5), (20, 3.5), (45, 8.5)]
     g.wait(1.0)
     assert rig.true_force_N() < 0.05  # the jaw opened afterwards: nothing left squeezed
+
+
+def test_steps_stop_at_the_first_reading_of_45_N() -> None:
+    # A strong unit reaches 45 N below the reference build's 45 N PWM: the gauge says so
+    # and no higher step is driven (the third typed reading is never asked for).
+    _firmware_or_skip()
+    import io
+
+    from tfg.calib.gauges import ManualGauge
+    from tfg.calib.link_procedure import LinkDevice, run_link
+    from tfg.link.calib_record import decode_record
+
+    rig, g, _ = _lockstep_with_cell()
+    typed = ManualGauge(io.StringIO("1.5\n45.5\n50.0\n"), io.StringIO())
+    geometry = decode_record(g.calib_get()[0])["geometry"]
+    res = run_link(LinkDevice(g), typed, geometry, "typed", (10, 200, 225))
+    assert res.raw == [(10, 1.5), (200, 45.5)]

@@ -26,6 +26,7 @@ from hil_sim.xl430.bus import ServoBus
 from hil_sim.xl430.params import XL430Params
 from hil_sim.xl430.servo import XL430
 from tfg.link.calib_table import CalibTable
+from tfg.link.messages import HARD_CEILING_mN
 
 MS = 1_000_000
 COUNT_RAD = 2.0 * math.pi / 4096
@@ -348,6 +349,8 @@ class PlantRig:
             force_N = (read_force_N(pwm, hold_ms) if read_force_N is not None
                        else self._settled_force_N(hold_ms))
             points.append((pwm, int(round(force_N * 1000))))
+            if force_N * 1000 >= HARD_CEILING_mN:
+                break  # a strong unit: the table covers 45 N, higher steps only load the gauge
         self.fw.calib_drive(0, 0)
         points = [(p, f) for p, f in points if f > 0]
         (p0, f0), (p1, f1) = points[0], points[1]

@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 
 from tfg.calib.fit import Fit, fit_points
 from tfg.calib.record import check_table, unit_id_for
+from tfg.link.messages import HARD_CEILING_mN
 
 log = logging.getLogger(__name__)
 
@@ -228,6 +229,12 @@ def run_link(
             dev.wait(hold_ms / 1000)
             raw.append((pwm, float(reader.read(pwm))))
             log.info("step %d/%d: PWM %d -> %.3f N", k, len(pwms), pwm, raw[-1][1])
+            if raw[-1][1] >= HARD_CEILING_mN / 1000:
+                # A strong unit reaches 45 N below the 45 N PWM of the reference build: the
+                # table now covers the ceiling, and higher steps would load the gauge and
+                # the fingers past what the gripper may ever press.
+                log.info("45 N reached at PWM %d: no higher steps", pwm)
+                break
         temp_C = max(dev.state().servo_temp_C)
     finally:
         dev.off()
