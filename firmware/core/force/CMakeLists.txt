@@ -7,4 +7,5 @@ target_sources(tfg_core PRIVATE
   force_thermal.c
   force_ctrl.c
   force_ctrl_modes.c
+  force_ctrl_boost.c
   pos_ctrl.c)

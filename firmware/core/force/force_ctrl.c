@@ -36,6 +36,28 @@ force_ctrl_cfg_t force_ctrl_default_cfg(void)
         .width_tol_um = 300,
         .stall_speed_um_s = 400, // two Present Velocity steps (204 um/s each)
         .tempco_ppm_per_K = 3900,
+        .learn_min_speed_um_s = 1500,
+        // Above this speed a squeezing finger is still running in (from a boost): feeding
+        // its speed forward would carry it past the target into a stiff object.
+        .squeeze_ff_max_um_s = 1000,
+        // Boost (force_ctrl_boost.c): press with three times the target (at least 2.5 N and
+        // at most 10 N more) until the moving estimate, looking 20 ms ahead along its rise,
+        // is within 3 % (0.1 N) of the target.
+        // Under 1.5 N the moving estimate's errors (speed steps, rotor inertia, ~1 N at
+        // 1 mm/s) are the size of the target: small targets creep up from below unboosted.
+        .boost_min_target_mN = 1500,
+        .boost_permille = 2000,
+        .boost_min_mN = 2500,
+        .boost_max_mN = 10000,
+        .boost_stop_permille = 30,
+        .boost_stop_min_mN = 100,
+        .boost_lead_us = 20000u,
+        // Pads (20 kN/m, +30 % on a stiff build) and belts (100 kN/m) in series, both
+        // fingers: ~10 N per mm of width on a rigid part. Until the boost has measured the
+        // object's stiffness, the look-ahead assumes this.
+        .boost_stiff_mN_per_mm = 10000,
+        .boost_min_us = 30000u,
+        .boost_max_us = 1000000u,
         .dither = true,
     };
     return c;
@@ -46,6 +68,9 @@ void force_ctrl_init(force_ctrl_t *c, const force_ctrl_cfg_t *cfg, const force_c
     *c = (force_ctrl_t){0};
     c->cfg = *cfg;
     c->cal = cal;
+    for (unsigned i = 0u; i < FORCE_N_FINGERS; i++) {
+        c->spc_q8[i] = cfg->speed_per_count_um_s << FORCE_PWM_Q;
+    }
 }
 
 void force_ctrl_set_calib(force_ctrl_t *c, const force_calib_t *cal)
@@ -116,11 +141,17 @@ static void ctrl_estimate(const force_ctrl_t *c, const force_ctrl_fb_t *fb,
                           c->cfg.speed_per_count_um_s;
         load_q8 -= v > 0 ? free_q8 : -free_q8;
         out->force_load_mN[i] = force_calib_force_mN(c->cal, (int32_t)load_q8);
+        // The same from the PWM applied: less what the measured speed takes at this
+        // finger's own (learnt) speed per count, then through the table.
+        int64_t bemf_q8 = ((int64_t)v << (2 * FORCE_PWM_Q)) / c->spc_q8[i];
+        int64_t move_q8 = ((int64_t)fb->present_pwm[i] * (1 << FORCE_PWM_Q) - bemf_q8) * 65536 /
+                          scale_q16[i];
+        out->force_move_mN[i] = force_calib_force_mN(c->cal, (int32_t)move_q8);
         if (!fb->valid[i]) {
             continue;
         }
         bool at_rest = ctrl_abs(out->speed_um_s[i]) < c->cfg.stall_speed_um_s;
-        sum += at_rest ? out->force_pwm_mN[i] : out->force_load_mN[i];
+        sum += at_rest ? out->force_pwm_mN[i] : out->force_move_mN[i];
         n++;
     }
     out->force_est_mN = n > 0 ? sum / n : 0;

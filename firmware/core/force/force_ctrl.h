@@ -37,6 +37,7 @@ enum {
     FORCE_LIM_PWM = 1u << 1,     ///< a finger's PWM hit the hard PWM clamp
     FORCE_LIM_WIDTH = 1u << 2,   ///< a soft jaw limit cut the drive
     FORCE_LIM_SLEW = 1u << 3,    ///< the set-point is still slewing to the target
+    FORCE_LIM_BOOST = 1u << 4,   ///< driving above the set-point toward a raised target
 };
 
 /// Tuning (fixed at init; units in the names).
@@ -57,6 +58,18 @@ typedef struct {
     int32_t width_tol_um;         ///< MOVE: distance counted as arrived (um)
     int32_t stall_speed_um_s;     ///< finger speed below which it counts as at rest (um/s)
     int32_t tempco_ppm_per_K;     ///< winding resistance rise (ppm/K): 3900 for copper
+    int32_t learn_min_speed_um_s; ///< MOVE: free running at least this fast teaches speed/count
+    int32_t squeeze_ff_max_um_s;  ///< SQUEEZE: finger speed the speed share stops growing at
+    int32_t boost_min_target_mN;  ///< SQUEEZE boost: only toward targets at least this (mN)
+    int32_t boost_permille;       ///< SQUEEZE boost: extra force per target force (1/1000)
+    int32_t boost_min_mN;         ///< boost: least extra force (mN), for a speed worth reading
+    int32_t boost_max_mN;         ///< boost: most extra force (mN)
+    int32_t boost_stop_permille;  ///< boost ends this share short of the target (1/1000) ...
+    int32_t boost_stop_min_mN;    ///< ... or this many mN short, whichever is more (mN)
+    uint32_t boost_lead_us;       ///< boost end looks this far ahead along the force's rise (us)
+    int32_t boost_stiff_mN_per_mm; ///< stiffest grip the chain allows (mN per mm of width)
+    uint32_t boost_min_us;        ///< a boost lasts at least this long (us)
+    uint32_t boost_max_us;        ///< a boost lasts at most this long (us)
     bool dither;                  ///< carry sub-count PWM over ticks (sigma-delta)
 } force_ctrl_cfg_t;
 
@@ -77,6 +90,7 @@ typedef struct {
     bool freeze_up;     ///< SQUEEZE: the set-point may fall but not rise (host lost, fault)
     bool seed;          ///< SQUEEZE: start the set-point from seed_mN (contact: no dip)
     int32_t seed_mN;    ///< set-point to start from when seed (mN)
+    bool boost;         ///< SQUEEZE: drive above a newly raised target until the force nears it
     int32_t force_mN;   ///< SQUEEZE: target grip force (mN)
     int32_t ceiling_mN; ///< per-grasp ceiling (mN); clamped to 45 N
     int32_t width_um;   ///< MOVE: target width (um)
@@ -94,6 +108,7 @@ typedef struct {
     int32_t speed_um_s[FORCE_N_FINGERS];    ///< each finger's closing speed (um/s)
     int32_t force_pwm_mN[FORCE_N_FINGERS];  ///< force from Present PWM through the table (mN)
     int32_t force_load_mN[FORCE_N_FINGERS]; ///< force from Present Load through the table (mN)
+    int32_t force_move_mN[FORCE_N_FINGERS]; ///< force from Present PWM less the speed's share (mN)
     int32_t force_est_mN;                   ///< grip force estimate (mN), see force_ctrl.c
     int32_t pwm_hard_q8[FORCE_N_FINGERS];   ///< hard PWM clamp this tick (Q8 counts)
     uint16_t limits;                        ///< FORCE_LIM_* bits
@@ -106,6 +121,17 @@ typedef struct {
     int32_t setpoint_mN;                ///< slewed force set-point (mN)
     int32_t dither_q8[FORCE_N_FINGERS]; ///< sigma-delta residue (Q8 counts)
     uint8_t last_mode;                  ///< mode of the previous tick (force_ctrl_mode_t)
+    int32_t spc_q8[FORCE_N_FINGERS];    ///< learnt free speed per PWM count (um/s, Q8)
+    bool boosting;                      ///< a boost is on
+    int32_t boost_for_mN;               ///< the target the last boost was for (mN)
+    uint32_t boost_us;                  ///< how long the boost has been on (us)
+    int32_t boost_w0_um;                ///< jaw width when the boost began (um)
+    int32_t boost_v_slow_um_s;          ///< closing speed smoothed over ~8 ms (um/s)
+    int32_t boost_n;                    ///< samples in the boost's force-squeeze fit (count)
+    int64_t boost_sum_s;                ///< fit sums: squeeze (um) ...
+    int64_t boost_sum_f;                ///< ... force estimate (mN) ...
+    int64_t boost_sum_ss;               ///< ... squeeze squared (um^2) ...
+    int64_t boost_sum_sf;               ///< ... squeeze times force (um*mN)
 } force_ctrl_t;
 
 /// Defaults for the reference build.

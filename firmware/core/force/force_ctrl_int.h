@@ -33,6 +33,14 @@ void ctrl_move(force_ctrl_t *c, const force_ctrl_cmd_t *cmd, const force_ctrl_fb
                force_ctrl_out_t *out, const int32_t scale_q16[FORCE_N_FINGERS],
                int32_t pwm_q8[FORCE_N_FINGERS]);
 
+/// SQUEEZE boost: the force to drive with this tick (mN; 0 = none), see force_ctrl_boost.c.
+int32_t ctrl_boost(force_ctrl_t *c, const force_ctrl_cmd_t *cmd, const force_ctrl_out_t *out,
+                   int32_t target, int32_t ceiling, uint32_t dt_us);
+
+/// MOVE: learn finger i's free-running speed per PWM count at commanded speed v_cmd_um_s.
+void ctrl_learn_speed(force_ctrl_t *c, const force_ctrl_fb_t *fb, const force_ctrl_out_t *out,
+                      unsigned i, int32_t v_cmd_um_s);
+
 /// Fade drive toward a soft jaw limit to zero (any mode that drives).
 void ctrl_soft_limits(const force_ctrl_t *c, force_ctrl_out_t *out,
                       int32_t pwm_q8[FORCE_N_FINGERS]);

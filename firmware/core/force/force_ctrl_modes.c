@@ -44,9 +44,14 @@ void ctrl_squeeze(force_ctrl_t *c, const force_ctrl_cmd_t *cmd, force_ctrl_out_t
     }
     c->setpoint_mN = sp;
     if (sp <= 0) {
+        c->boosting = false;
         return;
     }
-    int32_t base_q8 = force_calib_pwm_q8(c->cal, sp);
+    int32_t drive = ctrl_boost(c, cmd, out, target, ceiling, dt_us);
+    if (drive > 0) {
+        out->limits |= FORCE_LIM_BOOST;
+    }
+    int32_t base_q8 = force_calib_pwm_q8(c->cal, drive > sp ? drive : sp);
     // The table is the pressing branch: motor minus friction. A finger the object pushes
     // open has friction on its side: it yields at motor plus friction, so drop two
     // friction's worth or it would give way only well above the set-point.
@@ -57,7 +62,8 @@ void ctrl_squeeze(force_ctrl_t *c, const force_ctrl_cmd_t *cmd, force_ctrl_out_t
         if (v <= -k->stall_speed_um_s) {
             p = p > yield_q8 ? p - yield_q8 : 0;
         } else if (v > 0) {
-            p += (int32_t)(((int64_t)v << FORCE_PWM_Q) * k->squeeze_ff_permille / 1000 /
+            int32_t creep = v < k->squeeze_ff_max_um_s ? v : k->squeeze_ff_max_um_s;
+            p += (int32_t)(((int64_t)creep << FORCE_PWM_Q) * k->squeeze_ff_permille / 1000 /
                            k->speed_per_count_um_s);
         }
         pwm_q8[i] = p;
@@ -105,7 +111,6 @@ void ctrl_move(force_ctrl_t *c, const force_ctrl_cmd_t *cmd, const force_ctrl_fb
                force_ctrl_out_t *out, const int32_t scale_q16[FORCE_N_FINGERS],
                int32_t pwm_q8[FORCE_N_FINGERS])
 {
-    (void)fb;
     const force_ctrl_cfg_t *k = &c->cfg;
     int32_t goal = ctrl_clamp(cmd->width_um, k->width_min_um, k->width_max_um);
     int32_t dist = out->width_um - goal; // > 0: close
@@ -136,7 +141,11 @@ void ctrl_move(force_ctrl_t *c, const force_ctrl_cmd_t *cmd, const force_ctrl_fb
             if (at_rest && cap < kick_q8) {
                 cap = kick_q8; // friction decides the floor, not the cap
             }
-            p = p < cap ? p : cap;
+            if (p < cap) {
+                ctrl_learn_speed(c, fb, out, i, v[i]); // running free, not held at the cap
+            } else {
+                p = cap;
+            }
         }
         pwm_q8[i] = p;
     }

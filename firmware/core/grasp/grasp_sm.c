@@ -33,6 +33,9 @@ grasp_cfg_t grasp_default_cfg(void)
         .contact_relax_us = 300000u,
         .contact_relax_full_mN = 2000,
         .settle_time_us = 50000u,
+        // HOLDING waits for both speed readings at 0 (one step is 0.2 mm/s): a finger still
+        // creeping at one step is short of its target by ~0.4 N of damping.
+        .still_speed_um_s = 100,
         .slip_shift_um = 1500,
         .slip_width_um = 1500,
         .slip_quiet_us = 200000u,
@@ -62,6 +65,12 @@ void grasp_init(grasp_sm_t *sm, const grasp_cfg_t *cfg, uint32_t now_us)
 static bool both_at_rest(const grasp_sm_t *sm, const grasp_in_t *in)
 {
     int32_t r = sm->cfg.rest_speed_um_s;
+    return grasp_abs(in->speed_um_s[0]) < r && grasp_abs(in->speed_um_s[1]) < r;
+}
+
+static bool both_still(const grasp_sm_t *sm, const grasp_in_t *in)
+{
+    int32_t r = sm->cfg.still_speed_um_s;
     return grasp_abs(in->speed_um_s[0]) < r && grasp_abs(in->speed_um_s[1]) < r;
 }
 
@@ -100,11 +109,9 @@ static int32_t closing_speed(const grasp_sm_t *sm, int32_t width_um)
 static uint32_t relax_us(const grasp_sm_t *sm)
 {
     const grasp_cfg_t *k = &sm->cfg;
-    if (sm->target_mN <= k->contact_relax_full_mN || sm->target_mN <= 0) {
-        return k->contact_relax_us;
-    }
-    return (uint32_t)((uint64_t)k->contact_relax_us * (uint32_t)k->contact_relax_full_mN /
-                      (uint32_t)sm->target_mN);
+    // Above contact_relax_full_mN the fingers' momentum and the friction band (~0.9 N) are
+    // small beside the target, and the boost presses from below anyway.
+    return sm->target_mN < k->contact_relax_full_mN ? k->contact_relax_us : 0u;
 }
 
 // Stall force allowed while closing: the target far outside a width hint (room to
@@ -308,9 +315,10 @@ static void step_contact(grasp_sm_t *sm, const grasp_in_t *in)
     // A set-point under the target is still ramping, unless it is all the controller can
     // give (the table's top, the ceiling): a unit whose table ends under 45 N holds there.
     bool capped = (in->ctrl_limits & FORCE_LIM_CEILING) != 0u;
-    bool ramping = in->now_us - sm->since_us < relax_us(sm) || (in->ctrl_limits & FORCE_LIM_SLEW) ||
+    bool ramping = in->now_us - sm->since_us < relax_us(sm) ||
+                   (in->ctrl_limits & (FORCE_LIM_SLEW | FORCE_LIM_BOOST)) ||
                    (in->setpoint_mN < sm->target_mN && !capped);
-    bool settled = !ramping && !sm->frozen && both_at_rest(sm, in);
+    bool settled = !ramping && !sm->frozen && both_still(sm, in);
     if (sm->frozen && !(in->ctrl_limits & FORCE_LIM_SLEW) && both_at_rest(sm, in)) {
         settled = true; // held where the host left it: that is the force now
     }
@@ -367,6 +375,8 @@ static void grasp_squeeze(const grasp_sm_t *sm, int32_t force_mN, force_ctrl_cmd
     cmd->mode = FORCE_CTRL_SQUEEZE;
     cmd->force_mN = force_mN;
     cmd->freeze_up = sm->frozen || sm->state == GRASP_FAULT;
+    // Reach a new target fast: contact after the relax, or a raised target while holding.
+    cmd->boost = force_mN > 0 && sm->state != GRASP_RELEASING;
 }
 
 static void grasp_command(grasp_sm_t *sm, const grasp_in_t *in, force_ctrl_cmd_t *cmd)
