@@ -90,3 +90,13 @@ def test_stick_slip_steps_at_the_bottom_are_left_out_as_friction_band() -> None:
 def test_a_steep_bottom_is_kept_when_no_map_would_be_left_without_it() -> None:
     fit = fit_points([(7, 0.3), (8, 0.8)])  # the stored-table check then refuses it
     assert fit.points[0].used and fit.table[0][0] == 7
+
+
+def test_steps_stuck_flat_at_the_bottom_are_left_out_as_friction_band() -> None:
+    # hil_sim unit 37 of seed 0 (x2.6 chain friction): PWM 7-10 only hold what the
+    # approach left (0.33 N) before the finger breaks away near 11.
+    readings = [(7, 0.331), (8, 0.337), (9, 0.334), (10, 0.334), (12, 1.132), (15, 1.728),
+                (20, 2.695), (30, 4.68), (45, 7.6), (65, 11.6)]
+    fit = fit_points(readings)
+    assert [p.pwm_counts for p in fit.flagged] == [7, 8, 9, 10]
+    assert fit.table[0][0] == 12

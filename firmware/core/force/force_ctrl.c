@@ -143,9 +143,9 @@ static void ctrl_estimate(const force_ctrl_t *c, const force_ctrl_fb_t *fb,
         out->force_load_mN[i] = force_calib_force_mN(c->cal, (int32_t)load_q8);
         // The same from the PWM applied: less what the measured speed takes at this
         // finger's own (learnt) speed per count, then through the table.
-        int64_t bemf_q8 = ((int64_t)v << (2 * FORCE_PWM_Q)) / c->spc_q8[i];
-        int64_t move_q8 = ((int64_t)fb->present_pwm[i] * (1 << FORCE_PWM_Q) - bemf_q8) * 65536 /
-                          scale_q16[i];
+        int64_t bemf_q8 = (int64_t)v * (1 << (2 * FORCE_PWM_Q)) / c->spc_q8[i];
+        int64_t move_q8 =
+            ((int64_t)fb->present_pwm[i] * (1 << FORCE_PWM_Q) - bemf_q8) * 65536 / scale_q16[i];
         out->force_move_mN[i] = force_calib_force_mN(c->cal, (int32_t)move_q8);
         if (!fb->valid[i]) {
             continue;

@@ -68,9 +68,9 @@ typedef struct {
     int32_t boost_stop_min_mN;    ///< ... or this many mN short, whichever is more (mN)
     uint32_t boost_lead_us;       ///< boost end looks this far ahead along the force's rise (us)
     int32_t boost_stiff_mN_per_mm; ///< stiffest grip the chain allows (mN per mm of width)
-    uint32_t boost_min_us;        ///< a boost lasts at least this long (us)
-    uint32_t boost_max_us;        ///< a boost lasts at most this long (us)
-    bool dither;                  ///< carry sub-count PWM over ticks (sigma-delta)
+    uint32_t boost_min_us;         ///< a boost lasts at least this long (us)
+    uint32_t boost_max_us;         ///< a boost lasts at most this long (us)
+    bool dither;                   ///< carry sub-count PWM over ticks (sigma-delta)
 } force_ctrl_cfg_t;
 
 /// Feedback of one tick, per finger (raw servo units unless named).

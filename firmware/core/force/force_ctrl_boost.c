@@ -43,8 +43,7 @@ static void boost_fit_add(force_ctrl_t *c, int32_t s_um, int32_t f_mN)
 
 // The force now (mN) off the fitted line at squeeze s_um, and the line's slope (mN per mm
 // of squeeze, into *k); false while the fit has too few samples or too little squeeze.
-static bool boost_fit_at(const force_ctrl_t *c, int32_t s_um, int64_t *k_mN_per_mm,
-                         int32_t *f_mN)
+static bool boost_fit_at(const force_ctrl_t *c, int32_t s_um, int64_t *k_mN_per_mm, int32_t *f_mN)
 {
     int64_t n = c->boost_n;
     int64_t den = n * c->boost_sum_ss - c->boost_sum_s * c->boost_sum_s; // n^2 var(s)
@@ -131,11 +130,12 @@ void ctrl_learn_speed(force_ctrl_t *c, const force_ctrl_fb_t *fb, const force_ct
         ctrl_abs(meas - v_cmd_um_s) > v_cmd_um_s / 8) {
         return;
     }
-    int32_t drive_q8 = ((int32_t)fb->present_pwm[i] - (int32_t)c->cal->pwm_running) << FORCE_PWM_Q;
+    int32_t drive_q8 =
+        ((int32_t)fb->present_pwm[i] - (int32_t)c->cal->pwm_running) * (1 << FORCE_PWM_Q);
     if (drive_q8 < (4 << FORCE_PWM_Q)) {
         return;
     }
-    int64_t sample = ((int64_t)meas << (2 * FORCE_PWM_Q)) / drive_q8;
+    int64_t sample = (int64_t)meas * (1 << (2 * FORCE_PWM_Q)) / drive_q8;
     int32_t nominal = c->cfg.speed_per_count_um_s << FORCE_PWM_Q;
     sample = sample < nominal / 2 ? nominal / 2 : (sample > 2 * nominal ? 2 * nominal : sample);
     c->spc_q8[i] += (int32_t)((sample - c->spc_q8[i]) / 32);

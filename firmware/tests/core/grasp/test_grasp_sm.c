@@ -187,21 +187,43 @@ static void test_closing_to_the_minimum_width_is_no_part(void **state)
     assert_int_equal(cmd.mode, FORCE_CTRL_OFF);
 }
 
-static void test_contact_relaxes_then_ramps_then_holds(void **state)
+static void test_contact_on_a_small_target_relaxes_then_ramps_then_holds(void **state)
 {
     (void)state;
-    close_and_touch(5000);
+    close_and_touch(1500);
     fingers(59000, 0, 600);
     tick(1u);
     assert_int_equal(cmd.mode, FORCE_CTRL_SQUEEZE);
     assert_int_equal(cmd.force_mN, 0); // relax: the impact's excess bleeds off
     tick(cfg.contact_relax_us / TICK_US);
-    assert_int_equal(cmd.force_mN, 5000);
-    in.setpoint_mN = 2000; // still ramping
+    assert_int_equal(cmd.force_mN, 1500);
+    in.setpoint_mN = 1000; // still ramping
     in.ctrl_limits = FORCE_LIM_SLEW;
     tick(100u);
     assert_int_equal(sm.state, GRASP_CONTACT);
     ctrl_settled();
+    tick(cfg.settle_time_us / TICK_US + 2u);
+    assert_true(last_state_event(GRASP_CONTACT, GRASP_HOLDING, GRASP_WHY_SETTLED, NULL));
+}
+
+static void test_contact_boosts_a_large_target_and_holds_only_once_still(void **state)
+{
+    (void)state;
+    close_and_touch(5000);
+    fingers(59000, 0, 600);
+    tick(1u);
+    assert_int_equal(cmd.force_mN, 5000); // no relax: the boost presses from below
+    assert_true(cmd.boost);
+    ctrl_settled();
+    in.ctrl_limits = FORCE_LIM_BOOST; // the controller is still boosting
+    tick(cfg.settle_time_us / TICK_US + 2u);
+    assert_int_equal(sm.state, GRASP_CONTACT);
+    in.ctrl_limits = 0u;
+    // One speed step of creep (0.2 mm/s) is ~0.4 N of damping still short of the target.
+    fingers(59000, 204, 4600);
+    tick(cfg.settle_time_us / TICK_US + 2u);
+    assert_int_equal(sm.state, GRASP_CONTACT);
+    fingers(59000, 0, 5000);
     tick(cfg.settle_time_us / TICK_US + 2u);
     assert_true(last_state_event(GRASP_CONTACT, GRASP_HOLDING, GRASP_WHY_SETTLED, NULL));
 }
@@ -514,7 +536,8 @@ int main(void)
         T(test_a_finger_blocked_from_the_start_is_contact),
         T(test_tactile_onset_is_contact_at_once),
         T(test_closing_to_the_minimum_width_is_no_part),
-        T(test_contact_relaxes_then_ramps_then_holds),
+        T(test_contact_on_a_small_target_relaxes_then_ramps_then_holds),
+        T(test_contact_boosts_a_large_target_and_holds_only_once_still),
         T(test_closing_slows_down_near_the_width_hint),
         T(test_finger_motion_while_holding_is_slip_then_quiet_holds_again),
         T(test_tactile_slip_while_holding_is_slip),

@@ -19,9 +19,9 @@ NOISY_ABS_N = 0.5
 NOISY_REL = 0.03
 #: Readings at or under this (N) lie below the friction floor: no force yet.
 FLOOR_N = 0.05
-#: Steepest map a motor can make (N per PWM count): the stored table's own bound
-#: (tfg.calib.record.SLOPE_MAX_N, firmware FORCE_CALIB_SLOPE_MAX_mN).
-MOTOR_SLOPE_MAX_N = 0.400
+#: A lowest segment steeper or flatter than this ratio of the upper steps' slope is
+#: stick-slip at the friction band, not the motor's map (1).
+BAND_SLOPE_RATIO = 1.5
 
 
 @dataclass
@@ -95,20 +95,27 @@ def _interp(pwms: list[int], forces: list[float], pwm: int) -> float:
     return fa + (fb - fa) * (pwm - pa) / (pb - pa)
 
 
+def _slope(a: Point, b: Point) -> float:
+    return (b.force_N - a.force_N) / (b.pwm_counts - a.pwm_counts)
+
+
 def _flag_friction_band(points: list[Point]) -> None:
-    # Just above the running friction a finger sticks and slips: a low step presses less
-    # than the line through the steps above it says, so the bottom of the map rises faster
-    # than the motor's torque constant allows (a unit with much chain friction shows it).
-    # The firmware's map runs linear from the running friction to the first point anyway:
-    # leave such steps out, flagged, while the steps above them still make a map.
+    # Just above the running friction a finger sticks and slips: a low step can press
+    # what the approach left (flat: the PWM rose, the force did not) or less than the line
+    # through the steps above it says (steep), whatever the motor's torque constant. A
+    # unit with much chain friction shows it over several steps. The firmware's map runs
+    # linear from the running friction to the first point anyway: leave out, flagged, each
+    # lowest step whose segment slope is not within BAND_SLOPE_RATIO of the slope over the
+    # upper half of the steps, while at least three steps are left.
     while True:
         used = [p for p in points if p.used]
-        if len(used) < 3:
+        if len(used) < 4:
             return
-        a, b = used[0], used[1]
-        if (b.force_N - a.force_N) / (b.pwm_counts - a.pwm_counts) <= MOTOR_SLOPE_MAX_N:
+        ref = _slope(used[len(used) // 2], used[-1])
+        first = _slope(used[0], used[1])
+        if ref <= 0 or 1 / BAND_SLOPE_RATIO <= first / ref <= BAND_SLOPE_RATIO:
             return
-        a.flags.append("friction_band")
+        used[0].flags.append("friction_band")
 
 
 def _fit_used(points: list[Point]) -> None:
