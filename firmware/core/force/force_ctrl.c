@@ -51,7 +51,7 @@ force_ctrl_cfg_t force_ctrl_default_cfg(void)
         .boost_max_mN = 10000,
         .boost_stop_permille = 30,
         .boost_stop_min_mN = 100,
-        .boost_lead_us = 20000u,
+        .boost_lead_us = 30000u,
         // Pads (20 kN/m, +30 % on a stiff build) and belts (100 kN/m) in series, both
         // fingers: ~10 N per mm of width on a rigid part. Until the boost has measured the
         // object's stiffness, the look-ahead assumes this.

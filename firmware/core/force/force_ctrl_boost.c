@@ -29,7 +29,7 @@ static int32_t boost_estimate(const force_ctrl_out_t *out)
 
 // Each sample weighs 16; older ones fade by 1/BOOST_FADE a tick, so the line follows the
 // object's stiffness where it is now (a tomato stiffens as it is squeezed, F ~ s^1.5).
-#define BOOST_FADE 24
+#define BOOST_FADE 48
 #define BOOST_W 16
 
 static void boost_fit_add(force_ctrl_t *c, int32_t s_um, int32_t f_mN)
@@ -47,8 +47,8 @@ static bool boost_fit_at(const force_ctrl_t *c, int32_t s_um, int64_t *k_mN_per_
 {
     int64_t n = c->boost_n;
     int64_t den = n * c->boost_sum_ss - c->boost_sum_s * c->boost_sum_s; // n^2 var(s)
-    // At least 8 samples spread over more than ~3 position steps (40 um squared, times n^2).
-    if (n < 8 * BOOST_W || den <= 1600 * n * n) {
+    // At least 8 samples with a squeeze spread (standard deviation) over 30 um, ~2 steps.
+    if (n < 8 * BOOST_W || den <= 900 * n * n) {
         return false;
     }
     int64_t num = n * c->boost_sum_sf - c->boost_sum_s * c->boost_sum_f;
@@ -75,7 +75,11 @@ static bool boost_near(force_ctrl_t *c, const force_ctrl_out_t *out, int32_t est
     slope = slope < k->boost_stiff_mN_per_mm ? slope : k->boost_stiff_mN_per_mm;
     int32_t rate_um_s = out->speed_um_s[0] + out->speed_um_s[1];
     int64_t rise_mN_s = slope > 0 && rate_um_s > 0 ? slope * rate_um_s / 1000 : 0;
-    return f + rise_mN_s * k->boost_lead_us / 1000000 >= target - margin;
+    // Look further ahead the stiffer the object: its force runs on further for the same
+    // momentum, and the speed steps hide more of it (half of boost_lead_us when soft).
+    int64_t lead_us = (int64_t)k->boost_lead_us * (k->boost_stiff_mN_per_mm + slope) /
+                      (2 * (int64_t)k->boost_stiff_mN_per_mm);
+    return f + rise_mN_s * lead_us / 1000000 >= target - margin;
 }
 
 int32_t ctrl_boost(force_ctrl_t *c, const force_ctrl_cmd_t *cmd, const force_ctrl_out_t *out,
