@@ -56,7 +56,7 @@ force_ctrl_cfg_t force_ctrl_default_cfg(void)
         // fingers: ~10 N per mm of width on a rigid part. Until the boost has measured the
         // object's stiffness, the look-ahead assumes this.
         .boost_stiff_mN_per_mm = 10000,
-        .boost_min_us = 0u,
+        .boost_min_us = 30000u,
         .boost_max_us = 1000000u,
         .dither = true,
     };

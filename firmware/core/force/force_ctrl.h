@@ -126,6 +126,7 @@ typedef struct {
     int32_t boost_for_mN;               ///< the target the last boost was for (mN)
     uint32_t boost_us;                  ///< how long the boost has been on (us)
     int32_t boost_w0_um;                ///< jaw width when the boost began (um)
+    int32_t boost_from_mN;              ///< the target before the raise the boost is for (mN)
     int32_t boost_v_slow_um_s;          ///< closing speed smoothed over ~8 ms (um/s)
     int32_t boost_n;                    ///< samples in the boost's force-squeeze fit (count)
     int64_t boost_sum_s;                ///< fit sums: squeeze (um) ...

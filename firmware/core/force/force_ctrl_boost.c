@@ -95,6 +95,7 @@ int32_t ctrl_boost(force_ctrl_t *c, const force_ctrl_cmd_t *cmd, const force_ctr
         c->boosting = true;
         c->boost_us = 0u;
         c->boost_w0_um = out->width_um;
+        c->boost_from_mN = c->boost_for_mN > 0 ? c->boost_for_mN : 0;
         c->boost_n = 0;
         c->boost_v_slow_um_s = out->speed_um_s[0] + out->speed_um_s[1];
         c->boost_sum_s = c->boost_sum_f = c->boost_sum_ss = c->boost_sum_sf = 0;
@@ -116,8 +117,13 @@ int32_t ctrl_boost(force_ctrl_t *c, const force_ctrl_cmd_t *cmd, const force_ctr
         c->boosting = false;
         return 0;
     }
-    int64_t extra = (int64_t)target * k->boost_permille / 1000;
-    extra = extra > k->boost_min_mN ? extra : k->boost_min_mN;
+    // The extra scales with the way still to go (all of the target on contact, the step
+    // while holding), at least boost_min_mN (or four times the step, if less: a small
+    // step on a stiff object must not be overrun in the first boost_min_us).
+    int64_t step = (int64_t)target - c->boost_from_mN;
+    int64_t extra = step * k->boost_permille / 1000;
+    int64_t least = 4 * step < k->boost_min_mN ? 4 * step : k->boost_min_mN;
+    extra = extra > least ? extra : least;
     extra = extra < k->boost_max_mN ? extra : k->boost_max_mN;
     int64_t drive = (int64_t)target + extra;
     return (int32_t)(drive < ceiling ? drive : ceiling);
