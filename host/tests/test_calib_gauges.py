@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import io
 import os
+import select
 import tty
 
 import pytest
@@ -86,6 +87,9 @@ def test_serial_gauge_reads_hx711_board_lines_through_a_pty() -> None:
         t_ns += 100_000_000
         cell.observe(t_ns, 12.0, 0.1)
         os.write(master, board.read())
+        # The kernel hands pty bytes to the other side asynchronously: on a busy machine
+        # the next poll would find nothing yet, as a real port's reader would one poll later.
+        select.select([slave], [], [], 0.5)
 
     gauge._wait = feed
     try:
