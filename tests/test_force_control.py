@@ -175,3 +175,45 @@ def test_a_calibration_drive_at_its_clamp_stays_under_45_N(calib, calib_kind):
         rig.fw.calib_drive(300, 300)  # the host re-sends within its watchdog
     assert rig.fw.grip_status().state_name == "CALIBRATING"
     assert rig.mean_force_N(50) <= 45.0
+
+
+def _touch_to_band_ms(calib, obj, target_N: float, limit_ms: int = 4000):
+    """ms from first touch to the true force within 5 % of target_N, and the true force
+    when the firmware said HOLDING (N)."""
+    rig = PlantRig(obj, jaw_width_m=obj.width_m + 0.008, calib=calib, tactile=False)
+    rig.start()
+    assert rig.fw.grasp(int(round(target_N * 1000))) == 0
+    while rig.true_force_N() < 0.005:
+        rig.run_ms(1)
+    rise, at_holding = None, None
+    for ms in range(limit_ms):
+        rig.run_ms(1)
+        f = rig.true_force_N()
+        if rise is None and abs(f - target_N) <= 0.05 * target_N:
+            rise = ms
+        if at_holding is None and rig.fw.grip_status().state_name == "HOLDING":
+            at_holding = f
+        if rise is not None and at_holding is not None:
+            break
+    return rise, at_holding
+
+
+@pytest.mark.parametrize("kind", ["tomato", pytest.param("vine_tomato", marks=pytest.mark.slow)])
+def test_the_boost_brings_a_soft_object_to_its_band_fast_and_holding_means_in_band(calib, kind):
+    # Open loop (the set-point's PWM alone) the fruit creeps up with damping / stiffness:
+    # 2.1 s (tomato) and 2.6 s (vine) to the band; the boost gets there in 0.44 and 0.56 s.
+    obj = sample_object(kind, np.random.default_rng((0, 2 if kind == "tomato" else 4, 0)))
+    target = obj.window_mid_N
+    rise, at_holding = _touch_to_band_ms(calib, obj, target)
+    assert rise is not None and rise <= 1000, (kind, rise)
+    assert at_holding is not None
+    assert abs(at_holding - target) <= max(0.1, 0.05 * target), (kind, at_holding)
+
+
+def test_a_rigid_part_is_boosted_without_overshoot(calib):
+    rig = block_rig(calib)
+    assert rig.fw.grasp(5000) == 0
+    wait_state(rig, "HOLDING")
+    rig.run_ms(300)
+    assert rig.plant.outcome().peak_force_N <= 5.0 * 1.05
+    assert abs(rig.mean_force_N(50) - 5.0) <= 0.2

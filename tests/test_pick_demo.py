@@ -24,6 +24,10 @@ def test_pick_a_cherry_tomato_end_to_end(tmp_path, firmware_lib):
     assert png.stat().st_size > 10_000
     assert report["tact_sum_peak"] > 1000  # the pads see the tomato (plotted below the force)
     assert report["tactile_onsets"] >= 1
+    # The lift waited for HOLDING, and HOLDING came with the force in its band (measured:
+    # 3.62 N of 3.75 N at 2.18 s).
+    assert report["t_holding_s"] is not None and report["t_holding_s"] < 5.0
+    assert abs(report["holding_true_N"] - target) <= max(0.1, 0.05 * target)
 
 
 def test_pick_refuses_a_force_outside_the_gripper_range():

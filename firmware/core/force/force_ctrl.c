@@ -123,8 +123,11 @@ static void ctrl_geometry(const force_ctrl_t *c, const force_ctrl_fb_t *fb, forc
 // the motor makes, net of back-EMF. A finger running free already shows a load (gearbox
 // losses grow with speed: free_load_permille of the PWM that speed takes), which is not
 // pressing on anything; with that removed, through the table, it is the force pressed
-// while the finger still moves (closing on a soft object): force_load. The grip estimate
-// takes force_pwm for a finger at rest and force_load for a moving one, and averages the
+// while the finger still moves (closing on a soft object): force_load (the grasp state
+// machine's contact test uses it). The same from the applied PWM, less the PWM the
+// measured speed takes at the finger's own learnt speed per count (ctrl_learn_speed), is
+// force_move: its bias is the speed reading's own, learnt with it. The grip estimate takes
+// force_pwm for a finger at rest and force_move for a moving one, and averages the
 // fingers: both push on the same object, their difference only moves it sideways.
 static void ctrl_estimate(const force_ctrl_t *c, const force_ctrl_fb_t *fb,
                           const int32_t scale_q16[FORCE_N_FINGERS], force_ctrl_out_t *out)

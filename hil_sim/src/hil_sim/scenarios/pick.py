@@ -20,6 +20,10 @@ from tfg.gripper import Gripper
 GAP_MM = 4.0  # air between each finger and the object at the start (mm)
 
 
+#: Longest wait for HOLDING before the lift goes on without it (s of simulated time).
+HOLD_WAIT_S = 10.0
+
+
 @dataclass
 class PickReport:
     """Outcome of one pick; forces in N, times in s of simulated time."""
@@ -39,6 +43,8 @@ class PickReport:
     tact_sum: list[tuple[int, int]] = field(default_factory=list, repr=False)
     tactile_onsets: int = 0  # contact onsets the firmware handed to the grasp (count)
     tact_sum_peak: int = 0   # largest telemetry tact_sum, both pads together (counts)
+    t_holding_s: float = float("nan")  # when telemetry first said HOLDING (s); nan: never
+    holding_true_N: float = float("nan")  # the plant's grip force then (N)
 
     def as_dict(self) -> dict:
         d = asdict(self)
@@ -56,6 +62,9 @@ class PickReport:
             f"while holding, slip {self.slip_mm:.2f} mm",
             f"tactile: peak sum {self.tact_sum_peak} counts, {self.tactile_onsets} onsets "
             f"handed to the grasp",
+            f"HOLDING at {self.t_holding_s:.2f} s with {self.holding_true_N:.2f} N true force "
+            f"(the lift waits for it)" if self.t_holding_s == self.t_holding_s
+            else "never HOLDING: lifted after the wait ran out",
         ])
 
 
@@ -93,7 +102,16 @@ def run_pick(kind: str = "tomato", seed: int = 1, force_N: float | None = None,
     target = force_N if force_N is not None else obj.window_mid_N
     gripper.grasp(target, ceiling_N=min(45.0, hi * 1.5), speed=20.0,
                   width_hint=obj.width_m * 1e3)
-    gripper.wait(3.0)  # close, contact, settle
+    # Close, contact, settle: the lift waits for HOLDING (the force in its band), at most
+    # HOLD_WAIT_S, and goes on anyway (the report says so) if it never comes.
+    t_holding, holding_N = float("nan"), float("nan")
+    end = rig.now_ns / 1e9 + HOLD_WAIT_S
+    while rig.now_ns / 1e9 < end:
+        gripper.wait(0.005)
+        if gripper.state().grasp_state == "HOLDING":
+            t_holding, holding_N = rig.now_ns / 1e9, rig.true_force_N()
+            break
+    gripper.wait(0.2)
     t_hold0 = rig.now_ns / 1e9
     rig.plant.set_lift(lift_accel_m_s2)
     gripper.wait(0.3)
@@ -120,7 +138,8 @@ def run_pick(kind: str = "tomato", seed: int = 1, force_N: float | None = None,
     onsets = int(bridge.get("onsets_used", 0))
     peak = max((a + b for a, b in tact[1]), default=0)
     return PickReport(kind, obj.width_m * 1e3, target, outcome, out.peak_force_N, rms,
-                      out.slip_m * 1e3, states, *trace, *tact, onsets, peak)
+                      out.slip_m * 1e3, states, *trace, *tact, onsets, peak, t_holding,
+                      holding_N)
 
 
 def plot_pick(report: PickReport, path: str) -> None:
@@ -136,6 +155,11 @@ def plot_pick(report: PickReport, path: str) -> None:
     ax.plot(report.trace_t_s, report.trace_true_N, label="true grip force (plant)")
     ax.plot(report.trace_t_s, report.trace_est_N, label="firmware estimate (telemetry)", lw=0.8)
     ax.axhline(report.target_N, ls="--", c="k", lw=0.8, label="target")
+    if report.t_holding_s == report.t_holding_s:
+        for a in (ax, tx):
+            a.axvline(report.t_holding_s, c="g", lw=0.8, ls=":")
+        ax.annotate(f"HOLDING ({report.holding_true_N:.2f} N)", (report.t_holding_s, 0.0),
+                    xytext=(3, 3), textcoords="offset points", color="g", fontsize=8)
     ax.set_ylabel("force [N]")
     ax.set_title(f"{report.object_kind}: {report.outcome}; {report.tactile_onsets} tactile "
                  f"onsets to the grasp")
