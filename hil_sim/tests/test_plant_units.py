@@ -61,3 +61,12 @@ def test_horn_offsets_move_the_open_stop_reading():
     assert a1 * 4096 / (2 * math.pi) == pytest.approx(200 + h1)
     assert -a2 * 4096 / (2 * math.pi) == pytest.approx(200 + h2)
     assert nominal_unit().params == GripperParams()
+
+
+def test_the_running_friction_skips_steps_that_only_hold_the_approach():
+    # hil_sim unit 21 of seed 0: PWM 7-10 read the same 0.39 N, then the line rises.
+    from hil_sim.scenarios.grip_rig import _running_pwm
+
+    pts = [(7, 389), (8, 389), (9, 388), (10, 389), (12, 1183), (15, 1750)]
+    assert _running_pwm(pts) == 9  # the 12 -> 15 line (0.19 N per count) crosses 0 at 9.9
+    assert _running_pwm([(10, 1000), (20, 3000)]) == 5

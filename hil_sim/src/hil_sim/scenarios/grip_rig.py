@@ -57,6 +57,17 @@ def _check_loaded(fw: GripFirmware, calib: CalibTable | None, keep: bool) -> Non
                            f"{st.calib_err}) and runs on its default table")
 
 
+def _running_pwm(points: list[tuple[int, int]]) -> int:
+    """PWM (counts) where the line through the first two steps that press more with more
+    PWM reaches no force: the running friction. Below those steps a finger with much
+    friction only holds what the approach left (tfg.calib.fit flags them too)."""
+    pairs = zip(points, points[1:], strict=False)
+    # "More": at least half the least slope a table may have (50 mN per count), not noise.
+    (p0, f0), (p1, f1) = next((a, b) for a, b in pairs
+                              if a[1] > 0 and b[1] - a[1] >= 50 * (b[0] - a[0]))
+    return max(0, int(math.floor(p0 - f0 * (p1 - p0) / (f1 - f0))))
+
+
 def _measure_breakaway(rig, dwell_ms: int = 60) -> int:
     """Smallest PWM that starts both free fingers moving (the shafts leave stiction)."""
     for pwm in range(1, 40):
@@ -215,8 +226,7 @@ class GripRig:
         self.fw.calib_drive(0, 0)
         self.run_ms(100)  # drive off before the gauge goes: nothing may run off
         points = [(p, f) for p, f in points if f > 0]
-        (p0, f0), (p1, f1) = points[0], points[1]
-        running = max(0, int(math.floor(p0 - f0 * (p1 - p0) / (f1 - f0))))
+        running = _running_pwm(points)
         self.remove_object()
         self.run_ms(100)
         breakaway = _measure_breakaway(self)
@@ -353,8 +363,7 @@ class PlantRig:
                 break  # a strong unit: the table covers 45 N, higher steps only load the gauge
         self.fw.calib_drive(0, 0)
         points = [(p, f) for p, f in points if f > 0]
-        (p0, f0), (p1, f1) = points[0], points[1]
-        running = max(0, int(math.floor(p0 - f0 * (p1 - p0) / (f1 - f0))))
+        running = _running_pwm(points)
         self.fw.stop()
         self.plant.set_object(None)
         temp = self.servos[0].register("PRESENT_TEMPERATURE")

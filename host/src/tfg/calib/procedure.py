@@ -157,8 +157,8 @@ def _procedure(rig, t0_ns: int, unit: str, pwms: tuple[int, ...], gauge: str, ce
     try:
         measured = rig.measure_calibration(pwms=tuple(pwms), gauge=cell.block,
                                            hold_ms=HOLD_MS, read_force_N=read_force_N)
-    except (ZeroDivisionError, IndexError):
-        # The rig's friction estimate needs two rising positive readings at the bottom.
+    except (ZeroDivisionError, IndexError, StopIteration):
+        # The rig's friction estimate needs two rising positive readings.
         raise ValueError(f"readings {raw} have no two rising positive steps to fit") from None
     sim_s = (rig.now_ns - t0_ns) / 1e9
     # The jaw geometry is not measured: kept from the active record, as over the link
