@@ -40,8 +40,9 @@ force_ctrl_cfg_t force_ctrl_default_cfg(void)
         // Above this speed a squeezing finger is still running in (from a boost): feeding
         // its speed forward would carry it past the target into a stiff object.
         .squeeze_ff_max_um_s = 1000,
-        // Boost (force_ctrl_boost.c): press with three times the target (at least 2.5 N and
-        // at most 10 N more) until the moving estimate, looking 20 ms ahead along its rise,
+        // Boost (force_ctrl_boost.c): press with the target plus twice the way still to go
+        // (at least 2.5 N, or four times a smaller step; at most 10 N more) until the moving
+        // estimate, looking 15-30 ms ahead along its rise (longer the stiffer the object),
         // is within 3 % (0.1 N) of the target.
         // Under 1.5 N the moving estimate's errors (speed steps, rotor inertia, ~1 N at
         // 1 mm/s) are the size of the target: small targets creep up from below unboosted.

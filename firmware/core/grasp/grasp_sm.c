@@ -62,16 +62,15 @@ void grasp_init(grasp_sm_t *sm, const grasp_cfg_t *cfg, uint32_t now_us)
     sm->goal_width_um = cfg->width_max_um;
 }
 
-static bool both_at_rest(const grasp_sm_t *sm, const grasp_in_t *in)
+// Both fingers slower than r_um_s.
+static bool both_below(const grasp_in_t *in, int32_t r_um_s)
 {
-    int32_t r = sm->cfg.rest_speed_um_s;
-    return grasp_abs(in->speed_um_s[0]) < r && grasp_abs(in->speed_um_s[1]) < r;
+    return grasp_abs(in->speed_um_s[0]) < r_um_s && grasp_abs(in->speed_um_s[1]) < r_um_s;
 }
 
-static bool both_still(const grasp_sm_t *sm, const grasp_in_t *in)
+static bool both_at_rest(const grasp_sm_t *sm, const grasp_in_t *in)
 {
-    int32_t r = sm->cfg.still_speed_um_s;
-    return grasp_abs(in->speed_um_s[0]) < r && grasp_abs(in->speed_um_s[1]) < r;
+    return both_below(in, sm->cfg.rest_speed_um_s);
 }
 
 static int32_t centre_um(const grasp_in_t *in)
@@ -318,7 +317,7 @@ static void step_contact(grasp_sm_t *sm, const grasp_in_t *in)
     bool ramping = in->now_us - sm->since_us < relax_us(sm) ||
                    (in->ctrl_limits & (FORCE_LIM_SLEW | FORCE_LIM_BOOST)) ||
                    (in->setpoint_mN < sm->target_mN && !capped);
-    bool settled = !ramping && !sm->frozen && both_still(sm, in);
+    bool settled = !ramping && !sm->frozen && both_below(in, sm->cfg.still_speed_um_s);
     if (sm->frozen && !(in->ctrl_limits & FORCE_LIM_SLEW) && both_at_rest(sm, in)) {
         settled = true; // held where the host left it: that is the force now
     }

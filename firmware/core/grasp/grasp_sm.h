@@ -104,7 +104,7 @@ typedef struct {
     uint32_t contact_time_us;       ///< both conditions this long (us)
     uint32_t start_grace_us;        ///< a finger at rest this long after the start is blocked (us)
     uint32_t contact_relax_us;      ///< CONTACT: drive released this long before the ramp (us)
-    int32_t contact_relax_full_mN;  ///< targets above this relax for proportionally less (mN)
+    int32_t contact_relax_full_mN;  ///< targets at or above this do not relax (mN): boosted
     uint32_t settle_time_us;        ///< CONTACT: at target and still this long -> HOLDING (us)
     int32_t still_speed_um_s;       ///< CONTACT: finger speed counted as still, settled (um/s)
     int32_t slip_shift_um;          ///< HOLDING: object centre moved this far -> SLIP (um)

@@ -123,8 +123,8 @@ def run_unit(index: int, seed: int = 0, kinds=KINDS, sweep: tuple[float, ...] = 
         if table is not None:
             trials.append(_trial(unit, kind, "unit", table, 0.5, seed, protocol))
     for kind in kinds if table is not None else ():
+        window = object_window(kind)
         for f in sweep:
-            window = object_window(kind)
             if f != 0.5 and _target_N(window, f) >= MIN_TARGET_N:
                 trials.append(_trial(unit, kind, "unit", table, f, seed, protocol))
     return UnitResult(index, unit.factors, why, at_clamp, trials)
@@ -227,7 +227,8 @@ def table_lines(results: list[UnitResult]) -> list[str]:
         lines += ["", "sweep (own calibration): target N -> held %, HOLDING in band % "
                       "(failures)"]
         for kind in dict.fromkeys(s["kind"] for s in sw):
-            lines.append(f"{kind}: window {object_window(kind)[0]:g}-{object_window(kind)[1]:g} N")
+            lo, hi = object_window(kind)
+            lines.append(f"{kind}: window {lo:g}-{hi:g} N")
             for s in (x for x in sw if x["kind"] == kind):
                 fails = ", ".join(f"{k} {v}" for k, v in s["failures"].items()) or "-"
                 lines.append(f"  {s['fraction']:+5.2f}  {s['target_N']:6.2f} N  "
