@@ -28,7 +28,7 @@ def test_tripped_bus_watchdog_is_detected_and_rearmed_without_reboot(firmware_li
     rig.fw.halt_until(bus.now_ns)
     events = []
     for _ in range(200):
-        rig.fw.calib_drive(200, 200)  # refused while grip_app waits out the stale feedback
+        rig.fw.calib_drive(150, 150)  # refused while grip_app waits out the stale feedback
         rig.run_for(MS)
         events += rig.fw.events()
     tripped = {e.id for e in events if e.kind == "WATCHDOG"}
@@ -36,5 +36,5 @@ def test_tripped_bus_watchdog_is_detected_and_rearmed_without_reboot(firmware_li
     for servo in bus.servos:
         assert servo.register("BUS_WATCHDOG") == watchdog
         assert servo.register("TORQUE_ENABLE") == 1
-        assert servo.register("PRESENT_PWM") == 200  # goals are obeyed again
+        assert servo.register("PRESENT_PWM") == 150  # goals are obeyed again
     assert not any(e.kind in ("ALERT", "RECOVERED") for e in events)  # no reboot needed

@@ -12,6 +12,7 @@ import pytest
 
 from hil_sim.scenarios import unit_campaign as uc
 from hil_sim.scenarios.grasp_campaign import Protocol, object_for
+from tfg.link.messages import PWM_45N_UNCALIBRATED
 
 SHORT = Protocol(table_hold_s=0.3, carry_s=0.3)
 
@@ -79,15 +80,28 @@ def test_a_unit_whose_calibration_is_refused_says_why(monkeypatch, firmware_lib)
 
 
 @pytest.mark.slow
-def test_a_strong_unit_is_calibrated_up_to_45_N_and_no_further(firmware_lib):
+def test_a_strong_units_first_calibration_stays_under_45_N_and_its_map_reaches_it(firmware_lib):
     # Unit 0 of seed 0: torque constant x1.15, winding resistance x0.92, so its motor
-    # presses ~25 % more per count than the reference build's: 45 N near PWM 185.
+    # presses ~25 % more per count than the reference build's: 45 N near PWM 185. Before its
+    # own table the firmware clamps at the strongest build's 45 N PWM (171 counts).
+    from hil_sim.plant import rigid_block
+    from hil_sim.scenarios.grip_rig import PlantRig
     from tfg.calib.procedure import run_sim
+    from tfg.calib.record import to_calib_table
 
     unit = uc.sample_unit(np.random.default_rng((0, 7919, 0)), 0)
     assert unit.factors["torque_constant_factor"] / unit.factors["resistance_factor"] > 1.2
     res = run_sim(unit.name, plant=unit, seed=5)
     readings = [(p["pwm_counts"], p["force_N"]) for p in res.doc["points"]]
-    assert readings[-1][1] >= 45.0 and readings[-1][0] < 225
-    assert all(f < 45.0 for _, f in readings[:-1])
-    assert readings[-1][1] < 45.0 + 0.3 * 30  # one step of at most 30 counts past it
+    assert readings[-1][0] <= PWM_45N_UNCALIBRATED
+    assert 35.0 < max(f for _, f in readings) < 45.0
+    top_pwm, top_N = res.doc["table"][-1]["pwm_counts"], res.doc["table"][-1]["force_N"]
+    assert 44.5 < top_N <= 45.0 and readings[-1][0] < top_pwm < 200
+    # The carried point is the unit's own truth: a 45 N grasp on its table presses 45 N.
+    rig = PlantRig(rigid_block(0.03, 2e5), jaw_width_m=0.034, tactile=False,
+                   params=unit.params, servo_base=unit.servo_base,
+                   calib=to_calib_table(res.doc))
+    rig.start()
+    assert rig.fw.grasp(45_000) == 0
+    rig.run_ms(4000)
+    assert 45.0 * 0.97 < rig.mean_force_N(50) <= 45.0 * 1.01

@@ -15,7 +15,9 @@
 #define TFG_LIMIT_PWM_FULL_SCALE 885
 /// most PWM any calibration point or calibration drive may use (34 %) (count)
 #define TFG_LIMIT_PWM_ABS_MAX 300
-/// PWM that presses 45 N on the reference build at 25 degC (every mode's clamp) (count)
+/// PWM for 45 N, reference build, 25 degC: the clamp with a unit's own table (count)
 #define TFG_LIMIT_PWM_45N_NOMINAL 227
+/// PWM for 45 N, strongest build (force_calib.h), 25 degC: the clamp without one (count)
+#define TFG_LIMIT_PWM_45N_UNCALIBRATED 171
 
 #endif

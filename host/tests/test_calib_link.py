@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 from tfg.cli.main import main
+from tfg.link.messages import PWM_45N_UNCALIBRATED
 
 STEPS = (10, 45, 150)
 
@@ -83,7 +84,9 @@ def test_link_calibration_agrees_with_the_in_process_sim_path() -> None:
     _firmware_or_skip()
     link, sim = _link(), _sim()
     tol = _tolerance_N(link.fit, sim.fit)
-    assert [p for p, _ in link.table.points] == list(STEPS)
+    # The measured steps, then the top line carried to 45 N (tfg.calib.clamp).
+    assert [p for p, _ in link.table.points][: len(STEPS)] == list(STEPS)
+    assert link.table.points[-1][1] == pytest.approx(45_000, abs=300)
     for (_, f_link_mN), row in zip(link.table.points, sim.doc["table"], strict=True):
         assert f_link_mN / 1000 == pytest.approx(row["force_N"], abs=tol)
     assert link.table.pwm_running == sim.doc["friction"]["pwm_running_counts"]
@@ -96,7 +99,8 @@ def test_calib_drive_is_clamped_and_stops_when_the_host_falls_silent() -> None:
     g.wait(0.1)
     g.calib_drive(300, 300)
     g.wait(0.05)
-    assert 0 < max(g.state().goal_pwm) <= 227  # the firmware's 45 N clamp
+    # The built-in table: the strongest build's 45 N PWM clamps the drive.
+    assert max(g.state().goal_pwm) == PWM_45N_UNCALIBRATED
     t.advance(1.5)  # nothing sent: the host watchdog ends the drive
     g.wait(0.05)
     assert g.state().goal_pwm == (0, 0)
@@ -200,11 +204,14 @@ def test_cli_port_rules_are_one_line_each(capsys) -> None:
     assert "no such port" in capsys.readouterr().err
 
 
-def _lockstep_with_cell():
+def _lockstep_with_cell(measured: bool = True):
+    """A gripper with a load cell between its fingers; measured: its own table stored (the
+    rig's calibration of the same plant), else the firmware's built-in one."""
     from hil_sim.plant import HX711Board, LoadCell
-    from hil_sim.scenarios.grip_rig import PlantRig
+    from hil_sim.scenarios.grip_rig import PlantRig, plant_calibration
 
-    rig = PlantRig(jaw_width_m=0.026, tactile=False)
+    rig = PlantRig(jaw_width_m=0.026, tactile=False,
+                   calib=plant_calibration() if measured else None)
     cell = LoadCell(rng=1)
     cell.attach(rig.plant)
     rig.plant.set_object(cell.block)
@@ -233,6 +240,19 @@ def test_link_drift_test_holds_the_20_percent_force_on_the_load_cell() -> None:
     assert rig.fw.grip_status().thermal_mode == 2  # left at the boot default
     g.wait(0.05)
     assert g.state().grasp_state in ("RELEASING", "OPENING", "IDLE")  # let go after the hold
+
+
+def test_link_drift_test_is_refused_before_the_units_own_table() -> None:
+    _firmware_or_skip()
+    from tfg.calib.gauges import LineGauge
+    from tfg.calib.procedure import default_reference_doc
+    from tfg.calib.thermal_link import run_link
+
+    _, g, board = _lockstep_with_cell(measured=False)
+    with pytest.raises(RuntimeError, match="calibrate it first"):
+        run_link(g, LineGauge(board.read, g.wait), default_reference_doc()["table"], ("none",),
+                 minutes=0.05)
+    assert g.state().grasp_state == "IDLE"  # nothing moved
 
 
 def test_cli_drift_test_over_the_link_sets_each_mode_and_reports(

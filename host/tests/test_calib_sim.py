@@ -13,7 +13,9 @@ from tfg.calib.gauges import ManualGauge
 from tfg.calib.record import load_calibration
 from tfg.cli.main import main
 
-COARSE = (8, 12, 30, 90, 160, 225)
+#: Steps an uncalibrated unit's clamp (171 counts) drives as asked; the map is carried
+#: to 45 N along its top line (tfg.calib.clamp).
+COARSE = (8, 12, 30, 90, 120, 160)
 
 
 def _firmware_or_skip() -> None:
@@ -87,13 +89,15 @@ def test_manual_gauge_typo_readings_are_flagged_point_by_point(tmp_path: Path) -
     _firmware_or_skip()
     from tfg.calib.procedure import run_sim
 
-    typed = "1.2\n-0.5\n5.6\n2.0\n31.0\n45.0\n"  # PWM 8, 12 (negative), 30, 90 (low), ...
+    typed = "1.2\n-0.5\n5.6\n2.0\n23.5\n31.5\n"  # PWM 8, 12 (negative), 30, 90 (low), ...
     res = run_sim("typed", COARSE, gauge="manual",
                   manual=ManualGauge(io.StringIO(typed), io.StringIO()))
     flags = {p["pwm_counts"]: p["flags"] for p in res.doc["points"]}
     assert flags[12] == ["negative"]
     assert flags[90] == ["decreasing"]
-    assert [p["pwm_counts"] for p in res.doc["table"]] == [8, 30, 160, 225]
+    # The top line (PWM 120 and 160, 0.2 N per count) reaches 45 N at PWM 227.5.
+    assert [p["pwm_counts"] for p in res.doc["table"]] == [8, 30, 120, 160, 227]
+    assert res.doc["table"][-1]["force_N"] == pytest.approx(44.9, abs=0.01)
 
 
 def test_cli_without_sim_says_what_is_missing(capsys) -> None:
@@ -106,13 +110,13 @@ def test_cli_manual_gauge_reads_stdin_and_reports_flagged_steps(tmp_path: Path, 
     _firmware_or_skip()
     import sys
 
-    # 25 N at PWM 90 is a misread (the line through its neighbours gives ~17.5 N).
-    monkeypatch.setattr(sys, "stdin", io.StringIO("1.2\n2.0\n5.6\n25.0\n31.0\n45.0\n"))
+    # 21 N at PWM 90 is a misread (the line through its neighbours gives ~17.6 N).
+    monkeypatch.setattr(sys, "stdin", io.StringIO("1.2\n2.0\n5.6\n11.6\n21.0\n23.6\n31.6\n"))
     rc = main(["calib", "force", "--sim", "--unit", "typed", "--gauge", "manual",
-               "--out", str(tmp_path / "t.json"), "--pwm", "8,12,30,90,160,225"])
+               "--out", str(tmp_path / "t.json"), "--pwm", "8,12,30,60,90,120,160"])
     text = capsys.readouterr().out
     assert rc == 0
-    assert text.count("gauge reading in N?") == 6
+    assert text.count("gauge reading in N?") == 7
     flagged = [line for line in text.splitlines() if "FLAGGED" in line]
     assert len(flagged) == 1 and "PWM   90" in flagged[0] and "noisy" in flagged[0]
 

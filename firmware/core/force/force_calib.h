@@ -30,14 +30,19 @@
     TFG_LIMIT_PWM_ABS_MAX ///< PWM no table may need for its top point (counts)
 // 45 N * 8.5 mm / 1.5 N*m * 885 = 225.7, plus 2.3 counts of friction (the 0.45 N floor),
 // rounded down: 227 presses 44.95 N on the nominal unit (the simulated one measures 0.2 N
-// per count over the 0.45 N floor). The controller clamps every mode to it (scaled up only
-// as far as the housing sensor shows the copper warmer), so no table, and no calibration
-// drive, takes a nominal unit past 45 N; a unit's own table clamps tighter. A motor weaker
-// than the datasheet's then tops out just under 45 N; a stronger one still needs its own
-// table to be held to 45 N.
+// per count over the 0.45 N floor). That is the clamp of every mode once a unit's own table
+// is stored (a table's calib_id is non-zero), and the table's own 45 N PWM clamps tighter.
+// Without a measured table the firmware cannot know how strong this unit's motors are, so
+// it clamps where the strongest build the spread allows reaches 45 N: torque constant
+// +15 %, winding -10 %, pulley -3 % and friction x0.3 give 45 N at 171.3 + 0.7 counts,
+// rounded down (the simulated strongest unit presses 44.75 N at 171). A nominal unit then
+// tops out near 34 N until it is calibrated; the calibration extends its table to 45 N.
+// Both clamps are scaled up only as far as the housing sensor shows the copper warmer.
 #define FORCE_PWM_45N_NOMINAL TFG_LIMIT_PWM_45N_NOMINAL ///< PWM for 45 N, reference build (counts)
-#define FORCE_PWM_45N_REF_dC 250 ///< temperature of FORCE_PWM_45N_NOMINAL (0.1 degC)
-#define FORCE_PWM_Q 8            ///< fractional bits of Q8 PWM values
+#define FORCE_PWM_45N_UNCALIBRATED                                                                 \
+    TFG_LIMIT_PWM_45N_UNCALIBRATED ///< PWM for 45 N, strongest build (counts)
+#define FORCE_PWM_45N_REF_dC 250   ///< temperature of FORCE_PWM_45N_NOMINAL (0.1 degC)
+#define FORCE_PWM_Q 8              ///< fractional bits of Q8 PWM values
 
 // Bounds on a table segment's slope. The datasheet gives ~200 mN per count (1.5 N*m
 // stall torque at 885 counts over an 8.5 mm pulley); a table outside half to twice that

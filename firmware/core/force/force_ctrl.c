@@ -178,10 +178,13 @@ static int32_t ctrl_hard_q8(const force_ctrl_t *c, const force_ctrl_fb_t *fb, un
     // The winding is never cooler than the housing it heats, so the sensor (or the
     // compensation temperature, if lower) gives the least PWM per newton: the safe bound.
     int16_t t = fb->winding_dC[i] < fb->sensor_dC[i] ? fb->winding_dC[i] : fb->sensor_dC[i];
-    int64_t nominal_q8 = ((int64_t)FORCE_PWM_45N_NOMINAL << FORCE_PWM_Q) *
-                         ctrl_scale_q16(c, t, FORCE_PWM_45N_REF_dC) / 65536;
-    int64_t q8 = nominal_q8;
-    if (mode != FORCE_CTRL_RAW) {
+    // A table without a calib_id was not measured on this unit: its motors may be the
+    // strongest the build allows.
+    bool measured = c->cal->calib_id != 0u;
+    int64_t base = measured ? FORCE_PWM_45N_NOMINAL : FORCE_PWM_45N_UNCALIBRATED;
+    int64_t q8 = (base << FORCE_PWM_Q) * ctrl_scale_q16(c, t, FORCE_PWM_45N_REF_dC) / 65536;
+    // The calibration drive of a measured unit stays under its own table's 45 N too.
+    if (mode != FORCE_CTRL_RAW || measured) {
         int64_t table_q8 = (int64_t)force_calib_pwm_q8(c->cal, force_calib_max_mN(c->cal)) *
                            ctrl_scale_q16(c, t, c->cal->ref_temp_dC) / 65536;
         q8 = table_q8 < q8 ? table_q8 : q8;

@@ -283,9 +283,10 @@ static void test_an_excessive_grasp_never_leaves_more_than_the_45_N_pwm(void **s
     grip_app_status(&st);
     assert_int_equal(st.state, GRASP_HOLDING);
     assert_int_equal(st.setpoint_mN, 45000);
-    int32_t pwm45 = force_calib_pwm_q8(force_calib_default(), 45000) >> 8;
-    assert_true(fake_goal[0] <= pwm45 && fake_goal[1] <= pwm45);
-    assert_true(fake_goal[0] >= pwm45 - 1);
+    // Not measured on this unit (the built-in table): the strongest build's 45 N PWM.
+    assert_true(fake_goal[0] <= FORCE_PWM_45N_UNCALIBRATED &&
+                fake_goal[1] <= FORCE_PWM_45N_UNCALIBRATED);
+    assert_true(fake_goal[0] >= FORCE_PWM_45N_UNCALIBRATED - 1);
 }
 
 static void test_release_in_position_mode_ends_the_move_and_opens(void **state)

@@ -60,9 +60,10 @@ static int32_t pwm45(int16_t temp_dC)
     int32_t table = (int32_t)((int64_t)force_calib_pwm_q8(&cal, 45000) *
                               force_ctrl_temp_scale_q16(&ctrl, temp_dC) / 65536) >>
                     8;
+    int64_t base = cal.calib_id != 0u ? FORCE_PWM_45N_NOMINAL : FORCE_PWM_45N_UNCALIBRATED;
     int32_t nominal =
-        (int32_t)((int64_t)FORCE_PWM_45N_NOMINAL * 65536 *
-                  (10000000 + (temp_dC - FORCE_PWM_45N_REF_dC) * 3900) / 10000000 / 65536);
+        (int32_t)(base * 65536 * (10000000 + (temp_dC - FORCE_PWM_45N_REF_dC) * 3900) / 10000000 /
+                  65536);
     return table < nominal ? table : nominal;
 }
 
@@ -191,6 +192,36 @@ static void test_a_table_that_under_reports_force_cannot_lead_past_45_N(void **s
     raw.raw_pwm[1] = 885;
     ticks(&raw, 3u);
     assert_true(out.pwm[0] <= FORCE_PWM_45N_NOMINAL && out.pwm[1] <= FORCE_PWM_45N_NOMINAL);
+}
+
+static void test_a_table_not_measured_on_the_unit_clamps_at_the_strongest_builds_45_N(void **state)
+{
+    (void)state;
+    force_ctrl_cmd_t raw = {0};
+    raw.mode = FORCE_CTRL_RAW;
+    raw.raw_pwm[0] = 885;
+    raw.raw_pwm[1] = 885;
+    force_ctrl_cmd_t c = squeeze(45000, 45000);
+    // The built-in table (calib_id 0): a strong motor presses 45 N at 171 counts.
+    ticks(&raw, 3u);
+    assert_int_equal(out.pwm[0], FORCE_PWM_45N_UNCALIBRATED);
+    ticks(&c, 2000u);
+    assert_int_equal(out.pwm[0], FORCE_PWM_45N_UNCALIBRATED);
+    assert_true(out.limits & FORCE_LIM_PWM);
+    // The same table measured on this unit: every mode up to its own 45 N PWM.
+    cal.calib_id = 7u;
+    int32_t own = force_calib_pwm_q8(&cal, 45000) >> 8;
+    assert_true(own > FORCE_PWM_45N_UNCALIBRATED && own <= FORCE_PWM_45N_NOMINAL);
+    ticks(&c, 2000u);
+    assert_int_equal(out.pwm[0], own);
+    ticks(&raw, 3u);
+    assert_int_equal(out.pwm[0], own);
+    // A measured table that tops out early bounds the calibration drive too.
+    cal.n_points = 2u;
+    cal.pts[0] = (force_calib_point_t){10u, 0u, 1500};
+    cal.pts[1] = (force_calib_point_t){150u, 0u, 29500};
+    ticks(&raw, 3u);
+    assert_int_equal(out.pwm[0], 150);
 }
 
 static void test_hot_winding_raises_the_pwm_by_the_copper_resistance(void **state)
@@ -394,6 +425,8 @@ int main(void)
         cmocka_unit_test_setup(test_grasp_ceiling_below_45_N_is_obeyed, setup),
         cmocka_unit_test_setup(test_random_commands_and_feedback_never_exceed_the_hard_pwm, setup),
         cmocka_unit_test_setup(test_a_table_that_under_reports_force_cannot_lead_past_45_N, setup),
+        cmocka_unit_test_setup(
+            test_a_table_not_measured_on_the_unit_clamps_at_the_strongest_builds_45_N, setup),
         cmocka_unit_test_setup(test_hot_winding_raises_the_pwm_by_the_copper_resistance, setup),
         cmocka_unit_test_setup(test_the_hard_clamp_trusts_the_cooler_of_sensor_and_estimate, setup),
         cmocka_unit_test_setup(test_centring_pushes_differentially_beyond_the_deadband, setup),

@@ -25,6 +25,7 @@ from hil_sim.grip_lockstep import GripFirmware
 from hil_sim.xl430.bus import ServoBus
 from hil_sim.xl430.params import XL430Params
 from hil_sim.xl430.servo import XL430
+from tfg.calib.clamp import clamp_counts, drivable_steps, reach_ceiling
 from tfg.link.calib_table import CalibTable
 from tfg.link.messages import HARD_CEILING_mN
 
@@ -66,6 +67,25 @@ def _running_pwm(points: list[tuple[int, int]]) -> int:
     (p0, f0), (p1, f1) = next((a, b) for a, b in pairs
                               if a[1] > 0 and b[1] - a[1] >= 50 * (b[0] - a[0]))
     return max(0, int(math.floor(p0 - f0 * (p1 - p0) / (f1 - f0))))
+
+
+def _sweep_for(fw, pwms: tuple[int, ...]) -> tuple[int, ...]:
+    """The steps of pwms the firmware drives as asked under its stored table (the rest
+    would be flattened by its clamp; tfg.calib.clamp)."""
+    active = CalibTable.decode(fw.calib_get())
+    return drivable_steps(pwms, clamp_counts(active.calib_id, active.points))[0]
+
+
+def _to_ceiling(points: list[tuple[int, int]]) -> list[tuple[int, int]]:
+    """points [(pwm, mN)] carried along their top line to 45 N (tfg.calib.clamp)."""
+    table = reach_ceiling([(p, f / 1000) for p, f in points])
+    return [(p, int(round(f * 1000))) for p, f in table]
+
+
+def _run_id(rig) -> int:
+    """A measured table's calib_id: the simulated ms its run ended at (never 0, which
+    marks a table not measured on the unit)."""
+    return max(1, rig.now_ns // MS) & 0xFFFFFFFF
 
 
 def _measure_breakaway(rig, dwell_ms: int = 60) -> int:
@@ -217,6 +237,7 @@ class GripRig:
                             pwms: tuple[int, ...] = CALIB_PWMS) -> CalibTable:
         """What `tfg calib force` does, quickly: clamp the jaw on a rigid gauge, step the PWM,
         read the true force; friction from the zero crossing and a free-finger ramp."""
+        pwms = _sweep_for(self.fw, pwms)
         self.clamp_rigid(width_um)
         points = []
         for pwm in pwms:
@@ -227,6 +248,7 @@ class GripRig:
         self.run_ms(100)  # drive off before the gauge goes: nothing may run off
         points = [(p, f) for p, f in points if f > 0]
         running = _running_pwm(points)
+        points = _to_ceiling(points)
         self.remove_object()
         self.run_ms(100)
         breakaway = _measure_breakaway(self)
@@ -235,7 +257,8 @@ class GripRig:
         temp = self.servos[0].register("PRESENT_TEMPERATURE")
         return CalibTable(points, max(breakaway, running), running, ref_temp_dC=temp * 10,
                           pos_open_counts=(POS_OPEN, POS_OPEN),
-                          travel_um_per_rev=TRAVEL_UM_PER_REV, width_open_um=WIDTH_OPEN_UM)
+                          travel_um_per_rev=TRAVEL_UM_PER_REV, width_open_um=WIDTH_OPEN_UM,
+                          calib_id=_run_id(self))
 
     def calibrate(self) -> CalibTable:
         """Measure a calibration and make it the firmware's active (stored) one."""
@@ -339,6 +362,7 @@ class PlantRig:
         (N), default the plant's settled true force."""
         from hil_sim.plant import rigid_block
 
+        pwms = _sweep_for(self.fw, pwms)
         breakaway = _measure_breakaway(self)
         self.plant.set_object(gauge or rigid_block(block_width_m, 2e5))
         block_width_m = gauge.width_m if gauge is not None else block_width_m
@@ -364,11 +388,12 @@ class PlantRig:
         self.fw.calib_drive(0, 0)
         points = [(p, f) for p, f in points if f > 0]
         running = _running_pwm(points)
+        points = _to_ceiling(points)
         self.fw.stop()
         self.plant.set_object(None)
         temp = self.servos[0].register("PRESENT_TEMPERATURE")
         return CalibTable(points, max(breakaway, running), running, ref_temp_dC=temp * 10,
-                          **self.geometry())
+                          calib_id=_run_id(self), **self.geometry())
 
     def _settled_force_N(self, min_ms: int, tol_N: float = 0.005,
                          limit_ms: int = 3000) -> float:

@@ -31,6 +31,7 @@ import numpy as np
 
 from hil_sim.plant import KINDS
 from hil_sim.plant.units import Unit, sample_unit
+from tfg.link.messages import PWM_45N_UNCALIBRATED
 
 #: Targets of the sweep as fractions of each window (0: bottom, 1: top).
 SWEEP = (-0.5, -0.25, 0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5)
@@ -70,25 +71,24 @@ class UnitResult:
     calib_error: str | None
     """Why the unit's own calibration failed (None: it worked)."""
     force_at_clamp_N: float
-    """Stall force this unit presses at the firmware's 45 N PWM, by its own table (N)."""
+    """Stall force this unit presses at the uncalibrated clamp (the strongest build's 45 N
+    PWM, what it may press before its own table is stored), by its own table (N)."""
     trials: list[UnitTrial]
 
 
 def calibrate(unit: Unit, seed: int):
-    """The unit's own `tfg calib force --sim` table and its force at the 45 N PWM (N), or
+    """The unit's own `tfg calib force --sim` table and its force at the uncalibrated clamp
+    (N), or
     (None, nan, why) when the procedure refuses the unit."""
     from tfg.calib.procedure import run_sim
     from tfg.calib.record import to_calib_table
-    from tfg.link.messages import PWM_45N_NOMINAL
-
     try:
         res = run_sim(unit.name, plant=unit, seed=seed)
     except (RuntimeError, ValueError) as exc:
         return None, math.nan, str(exc)
     table = to_calib_table(res.doc)
-    pts = table.points
-    (pa, fa), (pb, fb) = pts[-2], pts[-1]
-    at_clamp = (fa + (fb - fa) * (PWM_45N_NOMINAL - pa) / (pb - pa)) / 1000
+    pwms, forces = zip(*table.points, strict=True)
+    at_clamp = float(np.interp(PWM_45N_UNCALIBRATED, pwms, forces)) / 1000
     return table, at_clamp, None
 
 
@@ -202,9 +202,9 @@ def unit_lines(results: list[UnitResult]) -> list[str]:
     lines += [f"  unit {r.unit}: {r.calib_error}" for r in results if r.calib_error]
     if clamp:
         over = sum(c > 45.0 for c in clamp)
-        lines.append(f"stall force at the 45 N PWM (227 counts) by each unit's own table: "
-                     f"{min(clamp):.1f}..{max(clamp):.1f} N; {over} of {len(clamp)} units "
-                     f"above 45 N (their own table clamps them; the default table does not)")
+        lines.append(f"stall force at the uncalibrated clamp ({PWM_45N_UNCALIBRATED} counts) "
+                     f"by each unit's own table: {min(clamp):.1f}..{max(clamp):.1f} N; {over} "
+                     f"of {len(clamp)} units above 45 N")
     return lines
 
 

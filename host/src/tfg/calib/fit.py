@@ -12,6 +12,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from tfg.calib.clamp import reach_ceiling
+
 #: A reading this far below the last good one (N) is "decreasing", not noise.
 DECREASE_TOL_N = 0.05
 #: A residual beyond max(NOISY_ABS_N, NOISY_REL * force) marks a reading "noisy".
@@ -160,7 +162,9 @@ def fit_points(readings: list[tuple[int, float]]) -> Fit:
     used = [p for p in points if p.used]
     if len(used) < 2:
         raise ValueError(f"only {len(used)} usable readings: a map needs at least 2")
-    table = _table(used)
+    # Under an uncalibrated unit's clamp the steps stop near 34 N: the map is straight
+    # there, so its top line carries it to 45 N.
+    table = reach_ceiling(_table(used))
     rms = math.sqrt(sum(p.residual_N**2 for p in used) / len(used))
     return Fit(points, table, rms, friction_running(table))
 

@@ -9,6 +9,7 @@ board, or a person typing), fits the monotone map and writes the record.
 
 from __future__ import annotations
 
+import logging
 import time
 from dataclasses import dataclass
 
@@ -17,6 +18,8 @@ from tfg.calib.fit import Fit, fit_points
 from tfg.calib.gauges import LineGauge
 from tfg.calib.record import SCHEMA, check_table, doc_from_table, unit_id_for
 from tfg.link.calib_table import CalibTable
+
+log = logging.getLogger(__name__)
 
 #: Default PWM steps (counts): the rig's list, dense where friction bends the map.
 DEFAULT_PWMS: tuple[int, ...] = (7, 8, 9, 10, 12, 15, 20, 30, 45, 65, 90, 120, 150, 180, 210,
@@ -95,6 +98,17 @@ def check_steps(pwms: tuple[int, ...]) -> None:
                          f"{PWM_45N_NOMINAL}")
 
 
+def _note_left_out(fw, pwms: tuple[int, ...]) -> None:
+    """Warn of the steps the rig will leave out under the stored table's clamp."""
+    from tfg.calib.clamp import clamp_counts, drivable_steps, left_out_note
+
+    active = CalibTable.decode(fw.calib_get())
+    clamp = clamp_counts(active.calib_id, active.points)
+    dropped = drivable_steps(tuple(pwms), clamp)[1]
+    if dropped:
+        log.warning(left_out_note(dropped, clamp))
+
+
 def run_sim(unit: str, pwms: tuple[int, ...] = DEFAULT_PWMS, gauge: str = "sim",
             manual=None, seed: int = 1, gauge_unit: str = "N", plant=None) -> Result:
     """The whole procedure on a fresh simulated gripper. gauge: "sim" (the simulated
@@ -113,6 +127,7 @@ def run_sim(unit: str, pwms: tuple[int, ...] = DEFAULT_PWMS, gauge: str = "sim",
            PlantRig(jaw_width_m=0.026, tactile=False, params=plant.params,
                     servo_base=plant.servo_base))
     rig.start()
+    _note_left_out(rig.fw, pwms)
     t0_ns = rig.now_ns
     cell, board, line_gauge = sim_gauge_for(rig, seed, gauge_unit,
                                             None if plant is None else plant.load_cell)

@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 
 from tfg.calib.thermal import LIMITS_PCT, ModeResult
+from tfg.link.messages import PWM_45N_UNCALIBRATED
 
 #: 20 % of the XL430's 885-count PWM range: the paper's drive.
 DRIVE_PWM = 177
@@ -100,6 +101,12 @@ def run_link(
         raise RuntimeError(
             f"the gripper is {st.grasp_state} in {st.mode} mode: release it "
             "and set force mode first"
+        )
+    if g.calib_get()[1] == 0:
+        raise RuntimeError(
+            f"the 20 % PWM drive ({DRIVE_PWM} counts) is above what the firmware presses "
+            f"before this unit's own table is stored ({PWM_45N_UNCALIBRATED} counts, 45 N on "
+            "the strongest build): calibrate it first (`tfg calib force --port P --push`)"
         )
     target_N = target_at_pwm_N(table)
     out = []

@@ -6,8 +6,23 @@ person (``--gauge manual``). The procedure is tfg.calib.link_procedure."""
 from __future__ import annotations
 
 import argparse
+import logging
+
+log = logging.getLogger(__name__)
 
 RESIDUAL_LIMIT_N = 0.2
+
+
+def _drivable(pwms: tuple[int, ...], active: dict) -> tuple[int, ...]:
+    """The steps the firmware drives as asked under the stored record ``active``."""
+    from tfg.calib.clamp import clamp_counts, drivable_steps, left_out_note
+
+    points = [(e["pwm_counts"], int(round(e["force_N"] * 1000))) for e in active["table"]]
+    clamp = clamp_counts(active["calib_id"], points)
+    kept, dropped = drivable_steps(tuple(pwms), clamp)
+    if dropped:
+        log.warning(left_out_note(dropped, clamp))
+    return kept
 
 
 def run(args: argparse.Namespace) -> int:
@@ -22,12 +37,14 @@ def run(args: argparse.Namespace) -> int:
     gauge = "manual" if args.gauge == "interactive" else args.gauge
     with device_cmd._session(args.port) as g:
         try:
-            geometry = decode_record(g.calib_get()[0])["geometry"]
+            active = decode_record(g.calib_get()[0])
         except RecordError as exc:
             raise RuntimeError(
                 f"{args.port}: the gripper's calibration record is unusable "
                 f"({exc}): the jaw geometry comes from it"
             ) from None
+        geometry = active["geometry"]
+        pwms = _drivable(args.pwm or DEFAULT_PWMS, active)
         dev = LinkDevice(g)
         reader = None
         try:
@@ -47,7 +64,7 @@ def run(args: argparse.Namespace) -> int:
                 reader,
                 geometry,
                 args.unit,
-                args.pwm or DEFAULT_PWMS,
+                pwms,
                 gauge_width_mm=args.gauge_width_mm,
                 hold_ms=args.hold_ms,
                 touched=touched,

@@ -37,18 +37,13 @@ def run(args: argparse.Namespace) -> int:
 
     _checks(args)
     with device_cmd._session(args.port) as g:
-        rec, calib_id = g.calib_get()
+        rec, _ = g.calib_get()
         try:
             table = decode_record(rec)["table"]
         except RecordError as exc:
             raise RuntimeError(
                 f"{args.port}: the gripper's calibration record is unusable ({exc})"
             ) from None
-        if calib_id == 0:
-            print(
-                "note: the gripper runs the firmware's datasheet default (no calibration "
-                "stored): the 20 % target is nominal"
-            )
         reader = (
             SerialGauge(args.gauge_port, args.gauge_baud, wait=g.wait, unit=args.gauge_unit)
             if args.gauge == "serial"

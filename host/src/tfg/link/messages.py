@@ -19,9 +19,9 @@ from tfg.link.codec import F, LinkError, Message, MsgClass, MsgSpec
 
 PROTO_VERSION = 1
 """Protocol version in every frame header and in the handshake."""
-SCHEMA_HASH = 0x0413D91B
+SCHEMA_HASH = 0x69D890DF
 """First 4 bytes (little-endian) of SCHEMA_SHA256: the handshake compares it."""
-SCHEMA_SHA256 = "1bd91304b4b5db2e8381795e04362353f6de66bfa67b146be0c52914feef4aed"
+SCHEMA_SHA256 = "df90d8690bb7e5a455d583a6d964868eec07d34a2bae7b22fa7e2ca80d9eb92d"
 """SHA-256 of the canonical JSON of the schema's wire content (not its doc strings)."""
 MAX_PAYLOAD = 320
 """Longest payload of any frame (bytes)."""
@@ -36,7 +36,9 @@ PWM_FULL_SCALE = 885
 PWM_ABS_MAX = 300
 """most PWM any calibration point or calibration drive may use (34 %) (count)."""
 PWM_45N_NOMINAL = 227
-"""PWM that presses 45 N on the reference build at 25 degC (every mode's clamp) (count)."""
+"""PWM for 45 N, reference build, 25 degC: the clamp with a unit's own table (count)."""
+PWM_45N_UNCALIBRATED = 171
+"""PWM for 45 N, strongest build (force_calib.h), 25 degC: the clamp without one (count)."""
 FRAMING_DELIM = 0
 """frame delimiter byte (count)."""
 FRAMING_HEADER_LEN = 9
@@ -55,6 +57,7 @@ LIMITS: dict[str, int] = {
     "pwm_full_scale": PWM_FULL_SCALE,
     "pwm_abs_max": PWM_ABS_MAX,
     "pwm_45N_nominal": PWM_45N_NOMINAL,
+    "pwm_45N_uncalibrated": PWM_45N_UNCALIBRATED,
 }
 """The schema's [limits] by name (raw units: the suffix of the name)."""
 
@@ -1140,6 +1143,7 @@ __all__ = [
     "Open",
     "PROTO_VERSION",
     "PWM_45N_NOMINAL",
+    "PWM_45N_UNCALIBRATED",
     "PWM_ABS_MAX",
     "PWM_FULL_SCALE",
     "Ping",
