@@ -73,6 +73,7 @@ def test_feedback_follows_the_servos(firmware_lib):
         # Position is one cycle old at most: within one cycle's motion.
         assert abs(fb.present_position - servo.register("PRESENT_POSITION")) < 20
         assert fb.present_temp_C == servo.register("PRESENT_TEMPERATURE")
+        assert fb.supply_dV == servo.register("PRESENT_INPUT_VOLTAGE") == 120
     # Same command, mirrored finger: the two servos turn opposite ways physically.
     assert bus[1].velocity_rad_s * bus[2].velocity_rad_s < 0
 

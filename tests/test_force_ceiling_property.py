@@ -2,13 +2,15 @@
 """No command sequence, mode or fault presses a sampled unit past min(ceiling, 45 N).
 
 Each unit (hil_sim.plant.units: friction, torque constant, winding, pulley, belt and pad
-spread, plus the strongest corner of that spread) squeezes a rigid block, the stiffest
+spread, plus the strongest corner of that spread), on a supply from a flat 3S battery to
+the servos' 14 V Max Voltage Limit (the strongest at 14 V), squeezes a rigid block, the stiffest
 thing it can meet, under a random sequence of what the host may send: grasps and force
 changes far past 45 N with random ceilings, calibration drives at full scale, slip
 reports that raise the force, releases, stops, thermal-mode changes and host silence.
-The true force is the plant's, sampled every millisecond, transients included. When a
-command lowers the bound, the force already held counts as the bound until then: friction
-may hold a squeeze that the motors no longer press, but nothing may press past it.
+The true force is the plant's, sampled every millisecond, transients included. A bound
+a command lowers applies from 100 ms after it (a squeeze still settling keeps its
+momentum that long), and never below the force then held: friction may hold a squeeze
+the motors no longer press, but nothing may press past it.
 
 Tolerances, each with its reason:
 - 45 N: none on a unit without its own table (the clamp is the strongest build's 45 N
@@ -37,14 +39,22 @@ HARD_N = HARD_CEILING_mN / 1000
 CAL_GAIN, CAL_TARE_N = 0.01, 0.05
 OVERSHOOT = 0.10
 SPREAD = 1.15 / 0.90 / 0.97
+LOWER_AFTER_MS = 100
 
 #: The spread's strongest corner: most torque per volt, least pulley, least friction.
 STRONGEST = UnitRanges(friction_factor=(0.3, 0.3), torque_constant_factor=(1.15, 1.15),
                        resistance_factor=(0.90, 0.90), pulley_radius_factor=(0.97, 0.97))
 
 
+#: Supplies (V): the servos' default Max Voltage Limit, a full and a flat 3S battery, the
+#: datasheet's 12 V.
+SUPPLIES_V = (14.0, 12.6, 11.1, 12.0)
+
+
 def _units():
-    return [sample_unit(0, 99, STRONGEST), *sample_units(6, seed=11)]
+    """(unit, supply V) pairs, the strongest corner at the highest supply."""
+    units = [sample_unit(0, 99, STRONGEST), *sample_units(6, seed=11)]
+    return [(u, SUPPLIES_V[k % len(SUPPLIES_V)]) for k, u in enumerate(units)]
 
 
 def _own_table(unit):
@@ -63,7 +73,10 @@ class _Watch:
         self.worst = (0.0, "")  # (true force over its bound (N), what was running)
 
     def set_bound(self, bound_N: float) -> None:
-        """A new bound from now on (N), never below the force held now."""
+        """A new bound (N): at once if it is higher, after LOWER_AFTER_MS if lower, and never
+        below the force held then."""
+        if bound_N < self.bound_N:
+            self.run(LOWER_AFTER_MS, "settling")
         self.bound_N = max(bound_N, self.rig.true_force_N())
 
     def run(self, ms: int, what: str, alive: bool = True) -> None:
@@ -112,8 +125,8 @@ def _sequence(watch: _Watch, rng: np.random.Generator) -> None:
 @pytest.mark.parametrize("own_table", [False, True], ids=["built-in table", "own table"])
 def test_no_sequence_presses_a_sampled_unit_past_its_ceiling(firmware_lib, own_table):
     worst = []
-    for k, unit in enumerate(_units()):
-        calib = _own_table(unit) if own_table else None
+    for k, (unit, supply_V) in enumerate(_units()):
+        calib = _own_table(unit) if own_table else None  # measured at 12 V
 
         def cal_err(f_N: float, own=own_table) -> float:
             if own:
@@ -122,8 +135,10 @@ def test_no_sequence_presses_a_sampled_unit_past_its_ceiling(firmware_lib, own_t
 
         rig = PlantRig(rigid_block(BLOCK_M, 2e5), jaw_width_m=BLOCK_M + 0.004, tactile=False,
                        params=unit.params, servo_base=unit.servo_base, calib=calib)
+        for servo in rig.servos:
+            servo.set_supply_voltage(supply_V)
         rig.start()
         watch = _Watch(rig, HARD_N, cal_err)
         _sequence(watch, np.random.default_rng((5, k)))
-        worst.append((unit.name, *watch.worst))
+        worst.append((f"{unit.name} at {supply_V} V", *watch.worst))
     assert all(over <= 0.0 for _, over, _ in worst), worst

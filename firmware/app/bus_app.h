@@ -42,6 +42,7 @@ typedef struct {
     int32_t present_velocity; ///< Present Velocity (0.229 rpm units, signed)
     int32_t present_position; ///< Present Position (1/4096 rev)
     uint8_t present_temp_C;   ///< Present Temperature (degC, housing sensor)
+    uint16_t supply_dV;       ///< Present Input Voltage (0.1 V)
     uint8_t hw_error_status;  ///< last Hardware Error Status read (bitfield, addr 70)
 } bus_feedback_t;
 

@@ -66,6 +66,16 @@ static bool bus_bg_pick(uint32_t now_us)
             a->bg_pending_kind = BUS_BG_WDT_CHECK;
             s->wdt_check_us = now_us + BUS_APP_WDT_CHECK_US;
             got = true;
+        } else if (s->mode == BUS_SRV_ACTIVE && bus_after(now_us, s->supply_us)) {
+            memset(&a->bg_req, 0, sizeof(a->bg_req));
+            a->bg_req.kind = DXL_REQ_READ;
+            a->bg_req.id = s->id;
+            a->bg_req.addr = XL430_ADDR_PRESENT_INPUT_VOLTAGE;
+            a->bg_req.len = XL430_SIZE_PRESENT_INPUT_VOLTAGE;
+            a->bg_req.no_retry = true; // the next read is the retry
+            a->bg_pending_kind = BUS_BG_SUPPLY;
+            s->supply_us = now_us + BUS_APP_SUPPLY_READ_US;
+            got = true;
         } else if (s->mode == BUS_SRV_DROPPED && bus_after(now_us, s->probe_at_us)) {
             memset(&a->bg_req, 0, sizeof(a->bg_req));
             a->bg_req.kind = DXL_REQ_PING;
@@ -148,6 +158,14 @@ void bus_bg_done(const dxl_result_t *res, uint32_t now_us)
             // ignores Goal PWM until the register is rewritten.
             s->wdt_step = 1u;
             bus_app_event(now_us, BUS_EV_WATCHDOG, s->id, 0u, 0u);
+        }
+        return;
+    }
+    if (a->bg_kind == BUS_BG_SUPPLY) {
+        const dxl_reply_t *r = dxl_result_reply(res, s->id);
+        if (r != NULL && r->state == DXL_REPLY_OK && r->err == TFG_OK &&
+            r->n_data == XL430_SIZE_PRESENT_INPUT_VOLTAGE) {
+            s->fb.supply_dV = dxl_get_u16(r->data);
         }
         return;
     }

@@ -23,6 +23,9 @@
 // the bus (SYNC_WRITE has no status), so the register is read this often.
 #define BUS_APP_WDT_CHECK_US 50000u // (us)
 #define BUS_APP_STARVE_TICKS 3u     // ticks a background request may wait for a gap (count)
+// The supply changes slowly (a battery, a cable's drop under load); the force controller
+// scales by it, so it is read in the gaps rather than in every cycle's feedback.
+#define BUS_APP_SUPPLY_READ_US 100000u           // (us)
 #define BUS_APP_PWM_MAX TFG_LIMIT_PWM_FULL_SCALE // Goal PWM magnitude for 100 % (raw)
 #define BUS_APP_HW_UNKNOWN 0x100u // BUS_EV_ALERT value when Hardware Error Status was unreadable
 
@@ -55,6 +58,7 @@ typedef enum {
     BUS_BG_PROBE = 1,     // PING of a dropped servo
     BUS_BG_WDT = 2,       // re-arm a tripped Bus Watchdog (no reboot, torque stays on)
     BUS_BG_WDT_CHECK = 3, // READ Bus Watchdog: -1 means it tripped
+    BUS_BG_SUPPLY = 4,    // READ Present Input Voltage
 } bus_bg_kind_t;
 
 /// Per-servo state.
@@ -68,6 +72,7 @@ typedef struct {
     uint8_t fail_streak;   // failed cycles in a row
     uint8_t wdt_step;      // re-arming a tripped watchdog: 0 no, 1 write 0, 2 write cfg value
     uint32_t wdt_check_us; // next READ of the Bus Watchdog register
+    uint32_t supply_us;    // next READ of Present Input Voltage
     uint16_t pwm_limit;    // PWM Limit read from the servo (raw)
     int16_t goal_pwm;      // requested Goal PWM (raw, not yet clamped)
     uint32_t lost_cycles;  // cycles without good feedback since the FAULT

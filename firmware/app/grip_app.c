@@ -137,6 +137,7 @@ static void grip_feedback(uint32_t now_us, uint32_t dt_us, force_ctrl_fb_t *cfb,
         cfb->present_load[i] = f->present_load;
         cfb->present_velocity[i] = f->present_velocity;
         cfb->present_position[i] = f->present_position;
+        cfb->supply_dV[i] = f->valid ? f->supply_dV : 0u;
         int16_t sensor_dC = f->valid ? (int16_t)(f->present_temp_C * 10) : g->cal.ref_temp_dC;
         cfb->sensor_dC[i] = sensor_dC;
         cfb->winding_dC[i] =
@@ -484,7 +485,7 @@ static void grip_pos_tick(uint32_t now_us, uint32_t dt_us, const force_ctrl_fb_t
         in.speed_um_s[i] = obs->speed_um_s[i];
         // The cooler of model and sensor: least PWM per newton, so the cap errs low.
         int16_t t = cfb->winding_dC[i] < cfb->sensor_dC[i] ? cfb->winding_dC[i] : cfb->sensor_dC[i];
-        in.scale_q16[i] = force_ctrl_temp_scale_q16(&g->ctrl, t);
+        in.scale_q16[i] = force_ctrl_drive_scale_q16(&g->ctrl, t, cfb->supply_dV[i]);
     }
     int32_t pwm_q8[FORCE_N_FINGERS];
     if (pos_ctrl_step(&g->pos, &in, dt_us, pwm_q8)) {

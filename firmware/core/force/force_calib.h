@@ -42,7 +42,14 @@
 #define FORCE_PWM_45N_UNCALIBRATED                                                                 \
     TFG_LIMIT_PWM_45N_UNCALIBRATED ///< PWM for 45 N, strongest build (counts)
 #define FORCE_PWM_45N_REF_dC 250   ///< temperature of FORCE_PWM_45N_NOMINAL (0.1 degC)
-#define FORCE_PWM_Q 8              ///< fractional bits of Q8 PWM values
+// At stall the motor current, hence the force, follows PWM duty times the supply. The
+// 45 N PWMs are the datasheet's 12 V figures, and a table is taken as measured at 12 V
+// (the record does not say): a higher supply scales every PWM down by 12 V / supply, a
+// lower one up, and the clamps only ever down, so a wrong low reading cannot raise them.
+#define FORCE_SUPPLY_REF_dV 120 ///< supply of the 45 N PWMs and of a table (0.1 V)
+#define FORCE_SUPPLY_MIN_dV 60  ///< lowest supply compensated for, the XL430's minimum (0.1 V)
+#define FORCE_SUPPLY_MAX_dV 140 ///< highest, its default Max Voltage Limit (0.1 V)
+#define FORCE_PWM_Q 8           ///< fractional bits of Q8 PWM values
 
 // Bounds on a table segment's slope. The datasheet gives ~200 mN per count (1.5 N*m
 // stall torque at 885 counts over an 8.5 mm pulley); a table outside half to twice that

@@ -92,6 +92,24 @@ int32_t force_ctrl_temp_scale_q16(const force_ctrl_t *c, int16_t temp_dC)
     return (int32_t)ctrl_scale_q16(c, temp_dC, c->cal->ref_temp_dC);
 }
 
+// FORCE_SUPPLY_REF_dV / supply (Q16), the supply bounded to what the servo runs on.
+static int64_t ctrl_supply_q16(uint16_t supply_dV)
+{
+    if (supply_dV == 0u) {
+        return 65536;
+    }
+    int64_t v = supply_dV < FORCE_SUPPLY_MIN_dV   ? FORCE_SUPPLY_MIN_dV
+                : supply_dV > FORCE_SUPPLY_MAX_dV ? FORCE_SUPPLY_MAX_dV
+                                                  : supply_dV;
+    return (int64_t)FORCE_SUPPLY_REF_dV * 65536 / v;
+}
+
+int32_t force_ctrl_drive_scale_q16(const force_ctrl_t *c, int16_t temp_dC, uint16_t supply_dV)
+{
+    return (int32_t)(ctrl_scale_q16(c, temp_dC, c->cal->ref_temp_dC) * ctrl_supply_q16(supply_dV) /
+                     65536);
+}
+
 static void ctrl_geometry(const force_ctrl_t *c, const force_ctrl_fb_t *fb, force_ctrl_out_t *out)
 {
     const force_calib_t *cal = c->cal;
@@ -167,7 +185,7 @@ void force_ctrl_observe(const force_ctrl_t *c, const force_ctrl_fb_t *fb, force_
     ctrl_geometry(c, fb, out);
     int32_t scale_q16[FORCE_N_FINGERS];
     for (unsigned i = 0u; i < FORCE_N_FINGERS; i++) {
-        scale_q16[i] = force_ctrl_temp_scale_q16(c, fb->winding_dC[i]);
+        scale_q16[i] = force_ctrl_drive_scale_q16(c, fb->winding_dC[i], fb->supply_dV[i]);
     }
     ctrl_estimate(c, fb, scale_q16, out);
 }
@@ -188,6 +206,10 @@ static int32_t ctrl_hard_q8(const force_ctrl_t *c, const force_ctrl_fb_t *fb, un
         int64_t table_q8 = (int64_t)force_calib_pwm_q8(c->cal, force_calib_max_mN(c->cal)) *
                            ctrl_scale_q16(c, t, c->cal->ref_temp_dC) / 65536;
         q8 = table_q8 < q8 ? table_q8 : q8;
+    }
+    int64_t supply_q16 = ctrl_supply_q16(fb->supply_dV[i]);
+    if (supply_q16 < 65536) {
+        q8 = q8 * supply_q16 / 65536; // above 12 V each count presses more
     }
     int64_t abs_q8 = (int64_t)FORCE_PWM_ABS_MAX << FORCE_PWM_Q;
     return (int32_t)(q8 < abs_q8 ? q8 : abs_q8);
@@ -216,7 +238,7 @@ void force_ctrl_step(force_ctrl_t *c, const force_ctrl_cmd_t *cmd, const force_c
     force_ctrl_observe(c, fb, out);
     int32_t scale_q16[FORCE_N_FINGERS];
     for (unsigned i = 0u; i < FORCE_N_FINGERS; i++) {
-        scale_q16[i] = force_ctrl_temp_scale_q16(c, fb->winding_dC[i]);
+        scale_q16[i] = force_ctrl_drive_scale_q16(c, fb->winding_dC[i], fb->supply_dV[i]);
     }
 
     uint8_t mode = cmd->mode;

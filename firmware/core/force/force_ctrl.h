@@ -82,6 +82,7 @@ typedef struct {
     int32_t present_position[FORCE_N_FINGERS]; ///< Present Position (1/4096 rev)
     int16_t winding_dC[FORCE_N_FINGERS];       ///< winding temperature to compensate for (0.1 degC)
     int16_t sensor_dC[FORCE_N_FINGERS];        ///< housing sensor (0.1 degC): bounds the winding
+    uint16_t supply_dV[FORCE_N_FINGERS];       ///< servo input voltage (0.1 V), 0 if not read
 } force_ctrl_fb_t;
 
 /// Command of one tick.
@@ -152,6 +153,10 @@ void force_ctrl_step(force_ctrl_t *c, const force_ctrl_cmd_t *cmd, const force_c
 
 /// Temperature scale R(T)/R(T_cal) for a winding at temp_dC (Q16, 65536 = 1).
 int32_t force_ctrl_temp_scale_q16(const force_ctrl_t *c, int16_t temp_dC);
+
+/// PWM per newton against the table's: the temperature scale times the supply's,
+/// FORCE_SUPPLY_REF_dV / supply_dV (0: not read, taken as the reference) (Q16, 65536 = 1).
+int32_t force_ctrl_drive_scale_q16(const force_ctrl_t *c, int16_t temp_dC, uint16_t supply_dV);
 
 /// What the feedback alone says (width, travel, speed, force estimates) into *out, no drive.
 void force_ctrl_observe(const force_ctrl_t *c, const force_ctrl_fb_t *fb, force_ctrl_out_t *out);

@@ -182,6 +182,7 @@ class BusFeedback(ctypes.Structure):
         ('present_velocity', ctypes.c_int32),
         ('present_position', ctypes.c_int32),
         ('present_temp_C', ctypes.c_uint8),
+        ('supply_dV', ctypes.c_uint16),
         ('hw_error_status', ctypes.c_uint8),
     ]
 

@@ -224,6 +224,29 @@ static void test_a_table_not_measured_on_the_unit_clamps_at_the_strongest_builds
     assert_int_equal(out.pwm[0], 150);
 }
 
+static void test_the_supply_scales_every_pwm_and_only_lowers_the_clamp(void **state)
+{
+    (void)state;
+    cal.calib_id = 7u; // measured: the table's own 45 N PWM clamps
+    force_ctrl_cmd_t c = squeeze(20000, 45000);
+    ticks(&c, 1000u);
+    int32_t at_12V = out.pwm[0];
+    fb.supply_dV[0] = 140; // the Max Voltage Limit: each count presses 14/12 as much
+    fb.supply_dV[1] = 90;  // a flat battery: 9/12
+    ticks(&c, 50u);
+    assert_in_range(out.pwm[0], at_12V * 12 / 14 - 1, at_12V * 12 / 14 + 1);
+    assert_in_range(out.pwm[1], at_12V * 12 / 9 - 1, at_12V * 12 / 9 + 1);
+    int32_t own = force_calib_pwm_q8(&cal, 45000) >> 8;
+    c.force_mN = 45000;
+    ticks(&c, 2000u);
+    assert_true(out.limits & FORCE_LIM_PWM);
+    assert_in_range(out.pwm[0], own * 12 / 14 - 1, own * 12 / 14); // lowered ...
+    assert_int_equal(out.pwm[1], own);                             // ... never raised
+    fb.supply_dV[0] = 0u;                                          // not read yet: the reference
+    ticks(&c, 50u);
+    assert_int_equal(out.pwm[0], own);
+}
+
 static void test_hot_winding_raises_the_pwm_by_the_copper_resistance(void **state)
 {
     (void)state;
@@ -427,6 +450,7 @@ int main(void)
         cmocka_unit_test_setup(test_a_table_that_under_reports_force_cannot_lead_past_45_N, setup),
         cmocka_unit_test_setup(
             test_a_table_not_measured_on_the_unit_clamps_at_the_strongest_builds_45_N, setup),
+        cmocka_unit_test_setup(test_the_supply_scales_every_pwm_and_only_lowers_the_clamp, setup),
         cmocka_unit_test_setup(test_hot_winding_raises_the_pwm_by_the_copper_resistance, setup),
         cmocka_unit_test_setup(test_the_hard_clamp_trusts_the_cooler_of_sensor_and_estimate, setup),
         cmocka_unit_test_setup(test_centring_pushes_differentially_beyond_the_deadband, setup),
