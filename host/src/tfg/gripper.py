@@ -627,6 +627,23 @@ class Gripper:
         while (left := end - self.t.clock()) > 0:
             self.poll(min(left, 0.01))
 
+    def wait_still(self, timeout_s: float = 3.0, still_s: float = 0.3) -> GripperState:
+        """Wait until both fingers have read no speed for still_s (s), at most timeout_s (s),
+        and return the state then. A press that has just blocked still rings and creeps for
+        about a second: its force estimate is worth reporting only once it is still."""
+        end = self.t.clock() + timeout_s
+        still_since = None
+        while (now := self.t.clock()) < end:
+            s = self.state()
+            if any(v != 0.0 for v in s.finger_vel_mm_s):
+                still_since = None
+            elif still_since is None:
+                still_since = now
+            elif now - still_since >= still_s:
+                return s
+            self.poll(min(0.01, end - now))
+        return self.state()
+
     def state(self) -> GripperState:
         """The latest state sample (waits for the first one)."""
         self.poll()

@@ -166,3 +166,26 @@ def test_tfg_move_outside_the_travel_is_refused_not_reported_arrived(vg, capsys,
     assert "arrived" not in cap.out
     err = cap.err.strip().splitlines()
     assert len(err) == 1 and "outside the jaw's travel (0..95 mm" in err[0], err
+
+
+def test_tfg_move_reports_a_blocked_press_once_it_has_settled(monkeypatch, capsys):
+    # At the block the press still rings and creeps (the true force dips to ~2 N and climbs
+    # back over ~1.5 s); reported then, the force was 0.6 N off the truth.
+    import contextlib
+
+    from hil_sim.plant import rigid_block
+    from hil_sim.scenarios.grip_rig import PlantRig
+    from tfg.cli import device_cmd
+    from tfg.cli.main import main
+
+    rig = PlantRig(rigid_block(0.030, 2e5), jaw_width_m=0.036, tactile=False)
+    rig.start()
+    g = _gripper(rig)
+    monkeypatch.setattr(device_cmd, "_session", lambda *a, **k: contextlib.nullcontext(g))
+    assert main(["move", "10", "--port", "virtual", "--ceiling", "10"]) == 1  # blocked
+    line = capsys.readouterr().out.strip()
+    assert line.startswith("move to 10 mm: blocked at 2")
+    reported_N = float(line.split("holding ")[1].split(" N")[0])
+    true_N = rig.true_force_N()
+    assert abs(reported_N - true_N) <= max(0.2, 0.02 * true_N), (reported_N, true_N)
+    assert 9.0 < true_N <= 10.0 * PEAK_RATIO_MAX

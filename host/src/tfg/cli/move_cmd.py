@@ -60,7 +60,8 @@ def _run_move(args: argparse.Namespace) -> int:
             r = g.wait_move(args.timeout)
         except LinkTimeout:
             r = None
-        s = g.state()
+        # Blocked: the press rings and creeps on for about a second; report it settled.
+        s = g.state() if r is None or r.arrived else g.wait_still()
         outcome = "timeout" if r is None else ("arrived" if r.arrived else "blocked")
         obj = {
             "port": args.port,
