@@ -17,6 +17,10 @@
 #define TFG_LIMIT_PWM_ABS_MAX 300
 /// PWM for 45 N, reference build, 25 degC: the clamp with a unit's own table (count)
 #define TFG_LIMIT_PWM_45N_NOMINAL 227
+/// least slope a calibration table may have: half the datasheet's (mN/count)
+#define TFG_LIMIT_CALIB_SLOPE_MIN_mN_per_count 100
+/// most slope a calibration table may have: twice the datasheet's (mN/count)
+#define TFG_LIMIT_CALIB_SLOPE_MAX_mN_per_count 400
 /// PWM for 45 N, strongest build (force_calib.h), 25 degC: the clamp without one (count)
 #define TFG_LIMIT_PWM_45N_UNCALIBRATED 171
 

@@ -54,8 +54,10 @@
 // Bounds on a table segment's slope. The datasheet gives ~200 mN per count (1.5 N*m
 // stall torque at 885 counts over an 8.5 mm pulley); a table outside half to twice that
 // describes another machine, or a broken fit.
-#define FORCE_CALIB_SLOPE_MIN_mN 100 ///< least slope a table may have (mN per PWM count)
-#define FORCE_CALIB_SLOPE_MAX_mN 400 ///< most slope a table may have (mN per PWM count)
+#define FORCE_CALIB_SLOPE_MIN_mN                                                                   \
+    TFG_LIMIT_CALIB_SLOPE_MIN_mN_per_count ///< least slope a table may have (mN per PWM count)
+#define FORCE_CALIB_SLOPE_MAX_mN                                                                   \
+    TFG_LIMIT_CALIB_SLOPE_MAX_mN_per_count ///< most slope a table may have (mN per PWM count)
 
 /// One measured point of the map.
 typedef struct {

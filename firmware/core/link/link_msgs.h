@@ -14,7 +14,7 @@
 #include "tfg_err.h"
 
 #define LINK_PROTO_VERSION 1u ///< protocol version in every frame header
-#define LINK_SCHEMA_HASH UINT32_C(0x69D890DF) ///< SHA-256 of the schema's wire content, first 4 bytes LE
+#define LINK_SCHEMA_HASH UINT32_C(0x7F4BF48D) ///< SHA-256 of the schema's wire content, first 4 bytes LE
 #define LINK_MAX_PAYLOAD 320u ///< longest payload of any frame (bytes)
 #define LINK_CHUNK_BYTES 256u ///< data bytes per transfer chunk (bytes)
 #define LINK_N_MSGS 28u ///< messages in the schema (count)

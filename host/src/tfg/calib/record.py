@@ -23,7 +23,8 @@ PWM_FULL_SCALE = messages.PWM_FULL_SCALE
 PWM_ABS_MAX = messages.PWM_ABS_MAX
 HARD_CEILING_N = messages.HARD_CEILING_mN / 1000
 FLOOR_MAX_N = 2.0
-SLOPE_MIN_N, SLOPE_MAX_N = 0.100, 0.400  # N per PWM count
+SLOPE_MIN_N = messages.CALIB_SLOPE_MIN_mN_per_count / 1000  # N per PWM count
+SLOPE_MAX_N = messages.CALIB_SLOPE_MAX_mN_per_count / 1000
 TEMP_MIN_C, TEMP_MAX_C = -20.0, 80.0
 
 

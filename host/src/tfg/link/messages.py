@@ -19,9 +19,9 @@ from tfg.link.codec import F, LinkError, Message, MsgClass, MsgSpec
 
 PROTO_VERSION = 1
 """Protocol version in every frame header and in the handshake."""
-SCHEMA_HASH = 0x69D890DF
+SCHEMA_HASH = 0x7F4BF48D
 """First 4 bytes (little-endian) of SCHEMA_SHA256: the handshake compares it."""
-SCHEMA_SHA256 = "df90d8690bb7e5a455d583a6d964868eec07d34a2bae7b22fa7e2ca80d9eb92d"
+SCHEMA_SHA256 = "8df44b7f5b22f4f707e38ed5ba4b35203714a70c527f618e248b07f41cc01202"
 """SHA-256 of the canonical JSON of the schema's wire content (not its doc strings)."""
 MAX_PAYLOAD = 320
 """Longest payload of any frame (bytes)."""
@@ -37,6 +37,10 @@ PWM_ABS_MAX = 300
 """most PWM any calibration point or calibration drive may use (34 %) (count)."""
 PWM_45N_NOMINAL = 227
 """PWM for 45 N, reference build, 25 degC: the clamp with a unit's own table (count)."""
+CALIB_SLOPE_MIN_mN_per_count = 100
+"""least slope a calibration table may have: half the datasheet's (mN/count)."""
+CALIB_SLOPE_MAX_mN_per_count = 400
+"""most slope a calibration table may have: twice the datasheet's (mN/count)."""
 PWM_45N_UNCALIBRATED = 171
 """PWM for 45 N, strongest build (force_calib.h), 25 degC: the clamp without one (count)."""
 FRAMING_DELIM = 0
@@ -57,6 +61,8 @@ LIMITS: dict[str, int] = {
     "pwm_full_scale": PWM_FULL_SCALE,
     "pwm_abs_max": PWM_ABS_MAX,
     "pwm_45N_nominal": PWM_45N_NOMINAL,
+    "calib_slope_min_mN_per_count": CALIB_SLOPE_MIN_mN_per_count,
+    "calib_slope_max_mN_per_count": CALIB_SLOPE_MAX_mN_per_count,
     "pwm_45N_uncalibrated": PWM_45N_UNCALIBRATED,
 }
 """The schema's [limits] by name (raw units: the suffix of the name)."""
@@ -1106,6 +1112,8 @@ def decode_payload(msg_id: int, payload: bytes | bytearray | memoryview) -> Mess
 __all__ = [
     "Ack",
     "Bootloader",
+    "CALIB_SLOPE_MAX_mN_per_count",
+    "CALIB_SLOPE_MIN_mN_per_count",
     "CHUNK_BYTES",
     "CalibChunk",
     "CalibCommit",
