@@ -35,8 +35,8 @@ TYPES = {  # name: (bytes, C type, struct format char, lowest, highest)
 
 # Physical units and the suffix a field name carrying them must end with.
 UNIT_SUFFIX = {"mN": "_mN", "mN/count": "_mN_per_count", "um": "_um", "mm/s": "_mm_s",
-               "um/s": "_um_s", "dC": "_dC", "us": "_us", "ms": "_ms", "permille": "_permille", "bytes": "", "count": "",
-               "taxel": "", "": ""}
+               "um/s": "_um_s", "dC": "_dC", "us": "_us", "ms": "_ms", "permille": "_permille",
+               "bytes": "", "count": "", "taxel": "", "": ""}
 
 CLASSES = {  # class: (first ID, last ID, direction)
     "command": (0x01, 0x3F, "to_device"),
