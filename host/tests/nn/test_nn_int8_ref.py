@@ -195,12 +195,15 @@ def test_softmax_known_rows() -> None:
     assert ref.softmax([[10, 0, -100]], m, ls, dmin).tolist() == [[59, -59, -128]]
 
 
-def test_exp_never_overflows_an_int32_on_its_whole_interval() -> None:
-    # The polynomial sees only 2^24 distinct inputs: check a dense sweep (the int32
-    # guards inside raise on any overflow); the full sweep was run once by hand.
-    a = np.arange(-(1 << 24), 0, 97, dtype=np.int64)
-    out = ref._exp_on_interval_neg_quarter_to_0(a * 32)
-    assert out.max() <= ref.INT32_MAX
+def test_exp_on_its_interval_is_the_taylor_series_within_its_remainder() -> None:
+    # The polynomial sees only 2^24 distinct inputs (Q0.31 in [-1/4, 0), steps of 32): a
+    # dense sweep. Four terms around -1/8 leave at most (1/8)^5 / 5! of exp(0), which is
+    # 546 steps of Q0.31, plus a few of rounding; the int32 guards inside raise on overflow.
+    a = np.arange(-(1 << 24), 0, 97, dtype=np.int64) * 32
+    out = ref._exp_on_interval_neg_quarter_to_0(a)
+    exact = np.exp(a / 2.0**31) * 2.0**31
+    assert np.max(np.abs(out - exact)) <= 2.0**31 * 0.125**5 / 120 + 8
+    assert np.all(np.diff(out) >= 0)  # exp rises: no step of the sweep may fall
 
 
 def test_add_matches_real_arithmetic() -> None:
