@@ -11,18 +11,17 @@ libtfg_fw by ``make build`` (``build/host-lib/ports/host/libtfg_nn.so``);
 from __future__ import annotations
 
 import ctypes
-import os
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from tfg._sim import require_hil_sim
+from tfg.host_build import find_built
 from tfg.nn import int8_ref as ref
 
 ABI_VERSION = 1
 LIB_ENV = "TFG_NN_LIB"
-LIB_NAME = "libtfg_nn.so"
+LIB_REL = "build/host-lib/ports/host/libtfg_nn.so"
 PATHS = {"auto": 0, "c": 1, "simd": 2}
 #: tfg_err_t values the kernels return (firmware/core/tfg_err.h).
 ERRORS = {400: "TFG_ERR_NN_ARG", 401: "TFG_ERR_NN_ARENA"}
@@ -39,17 +38,11 @@ class KernelLibraryError(RuntimeError):
 
 
 def find_library() -> Path:
-    """$TFG_NN_LIB, else libtfg_nn.so beside the lockstep library of the repo's host build."""
-    if os.environ.get(LIB_ENV):
-        return Path(os.environ[LIB_ENV])
-    lockstep = require_hil_sim("hil_sim.lockstep")  # it knows where the host build is
-    try:
-        candidate = lockstep.find_library().parent / LIB_NAME
-    except lockstep.FirmwareNotBuilt as exc:
-        raise KernelLibraryError(f"{LIB_NAME} not found: {exc}") from None
-    if not candidate.exists():
-        raise KernelLibraryError(f"{candidate} not found: run `make build` (or set {LIB_ENV})")
-    return candidate
+    """$TFG_NN_LIB, else libtfg_nn.so in the repository's host build."""
+    found = find_built(LIB_REL, LIB_ENV)
+    if found is None:
+        raise KernelLibraryError(f"{LIB_REL} not found: run `make build` (or set {LIB_ENV})")
+    return found
 
 
 def _ptr(arr: np.ndarray, ctype: type) -> Any:

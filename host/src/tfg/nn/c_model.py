@@ -11,13 +11,14 @@ the kernels and executor of firmware/core/nn, nn_model_*), by default from
 from __future__ import annotations
 
 import ctypes
-import os
 from pathlib import Path
 
 import numpy as np
 
+from tfg.host_build import find_built
+
 LIB_ENV = "TFG_FORCE_NET_LIB"
-_LIB_REL = Path("build/host-lib/models/libtfg_force_net.so")
+_LIB_REL = "build/host-lib/models/libtfg_force_net.so"
 NN_PATH_AUTO, NN_PATH_C, NN_PATH_SIMD = 0, 1, 2
 
 
@@ -26,14 +27,11 @@ class ModelNotBuilt(RuntimeError):
 
 
 def find_library() -> Path:
-    """$TFG_FORCE_NET_LIB, else build/host-lib/models/libtfg_force_net.so above this file."""
-    if os.environ.get(LIB_ENV):
-        return Path(os.environ[LIB_ENV])
-    here = Path(__file__).resolve()
-    for parent in here.parents:
-        if (parent / _LIB_REL).exists():
-            return parent / _LIB_REL
-    raise ModelNotBuilt(f"{_LIB_REL} not found: run `make build` (or set {LIB_ENV})")
+    """$TFG_FORCE_NET_LIB, else build/host-lib/models/libtfg_force_net.so in the repository."""
+    found = find_built(_LIB_REL, LIB_ENV)
+    if found is None:
+        raise ModelNotBuilt(f"{_LIB_REL} not found: run `make build` (or set {LIB_ENV})")
+    return found
 
 
 class _ModelHead(ctypes.Structure):
