@@ -9,6 +9,7 @@ import math
 
 import pytest
 
+from tfg.cli import devices_cmd
 from tfg.cli.main import build_parser
 from tfg.cli.main import main as tfg
 
@@ -88,7 +89,7 @@ def test_hostile_numbers_are_one_line_exit_2(path, p, action, capsys):
 
 
 @pytest.mark.parametrize("argv", [
-    ["grip", "--force", "2"],  # --port missing
+    ["move", "--ceiling", "2"],  # the width missing
     ["move", "10", "--port"],  # --port without a value
     ["flash"],  # no image
     ["nosuchcommand"],
@@ -108,6 +109,20 @@ def test_tfg_port_names_the_gripper_when_port_is_not_given(monkeypatch, capsys):
     assert tfg(["info"]) == 2  # the port from the environment was used: it is not there
     assert "/dev/tfg-from-env: no such port" in capsys.readouterr().err
     monkeypatch.delenv("TFG_PORT")
-    with pytest.raises(SystemExit):
-        tfg(["info"])
-    assert "--port" in capsys.readouterr().err
+    monkeypatch.setattr(devices_cmd, "candidate_ports", lambda extra=None: [])
+    assert tfg(["info"]) == 2  # none plugged in: says how to name one
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "--port" in err and "TFG_PORT" in err
+
+
+def test_the_one_gripper_plugged_in_is_found_without_port(monkeypatch, capsys):
+    monkeypatch.delenv("TFG_PORT", raising=False)
+    one = [{"port": "/dev/tfg-plugged-in"}]
+    monkeypatch.setattr(devices_cmd, "candidate_ports", lambda extra=None: one)
+    assert tfg(["info"]) == 2  # it was used: the path is not there
+    assert "/dev/tfg-plugged-in: no such port" in capsys.readouterr().err
+    two = [{"port": "/dev/ttyACM0"}, {"port": "/dev/ttyACM1"}]
+    monkeypatch.setattr(devices_cmd, "candidate_ports", lambda extra=None: two)
+    assert tfg(["monitor"]) == 2
+    err = capsys.readouterr().err
+    assert "2 TF-Grippers plugged in (/dev/ttyACM0, /dev/ttyACM1)" in err

@@ -4,8 +4,11 @@
 from __future__ import annotations
 
 import argparse
+import logging
 import math
 import os
+
+log = logging.getLogger(__name__)
 
 VALID_BAUDS_BPS = (9600, 57600, 115200, 1_000_000, 2_000_000, 3_000_000, 4_000_000, 4_500_000)
 
@@ -92,11 +95,34 @@ PORT_ENV = "TFG_PORT"
 
 
 def gripper_port(p: argparse.ArgumentParser, help: str = "serial port of the gripper") -> None:
-    """Add --port: required unless $TFG_PORT names the gripper's port."""
+    """Add --port: else $TFG_PORT, else the one gripper plugged in (``resolve_port``)."""
     env = os.environ.get(PORT_ENV) or None
-    p.add_argument("--port", required=env is None, default=env,
+    p.add_argument("--port", default=env,
                    help=f"{help} (default: ${PORT_ENV}"
-                        + (f", now {env})" if env else ", not set)"))
+                        + (f", now {env}" if env else ", not set")
+                        + "; else the one TF-Gripper plugged in)")
+    p.set_defaults(port_auto=True)
+
+
+def resolve_port(args: argparse.Namespace) -> None:
+    """Give a command that takes --port the one gripper plugged in (by its USB ID) when
+    neither --port nor $TFG_PORT named one; ValueError (one line) if none or several."""
+    if not getattr(args, "port_auto", False) or args.port is not None:
+        return
+    from tfg.cli.devices_cmd import candidate_ports
+    from tfg.link.usb_ids import USB_PID, USB_VID
+
+    found = [c["port"] for c in candidate_ports()]
+    if len(found) == 1:
+        args.port = found[0]
+        log.info("port: %s, the one TF-Gripper plugged in", args.port)
+        return
+    if not found:
+        raise ValueError(f"no --port given, ${PORT_ENV} not set and no TF-Gripper plugged in "
+                         f"(USB {USB_VID:04x}:{USB_PID:04x}): plug one in or give --port "
+                         "(`tfg sim gripper` starts a virtual one)")
+    raise ValueError(f"{len(found)} TF-Grippers plugged in ({', '.join(found)}): choose one "
+                     f"with --port or ${PORT_ENV}")
 
 
 def check_port(port: str, hint: str) -> None:

@@ -15,6 +15,9 @@ import sys
 from tfg import __version__
 from tfg._sim import SimNotInstalled
 from tfg.cli import (
+    args as cli_args,
+)
+from tfg.cli import (
     bench_cmd,
     calib_cmd,
     device_cmd,
@@ -85,6 +88,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     _setup_logging(args.verbose, args.quiet)
     try:
+        cli_args.resolve_port(args)
         rc = int(args.run(args) or 0)
         sys.stdout.flush()  # a closed pipe shows here, not at exit as a traceback
         return rc
