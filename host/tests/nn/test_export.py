@@ -54,7 +54,7 @@ def test_check_names_a_stale_source_and_exits_1(model_copy: Path) -> None:
 
 
 def test_check_catches_a_quantized_model_of_other_weights(model_copy: Path) -> None:
-    weights = model_copy / "weights.pt"
+    weights = model_copy / "weights.safetensors"
     weights.write_bytes(weights.read_bytes() + b"\0")
     stale = export.check(model_copy, model_copy)
     assert stale and "quantized.json" in stale[0]

@@ -123,7 +123,9 @@ def test_training_reduces_the_loss_on_a_tiny_set() -> None:
 def test_checkpoint_is_a_plain_state_dict_and_json_config(tmp_path: Path) -> None:
     result = train(samples=32, epochs=1, seed=2, batch_size=16, val_samples=8)
     save_checkpoint(result.model, tmp_path, {"seed": 2})
-    state = torch.load(tmp_path / "weights.pt", weights_only=True)
+    from safetensors.torch import load_file
+
+    state = load_file(str(tmp_path / "weights.safetensors"))
     assert all(isinstance(v, torch.Tensor) for v in state.values())
     doc = json.loads((tmp_path / "config.json").read_text())
     assert doc["model"]["norm"]["force_std_N"] == result.model.norm.force_std_N

@@ -65,7 +65,7 @@ def test_shipped_model_int8_error_is_within_the_bound(shipped) -> None:
 def test_shipped_quantized_model_came_from_the_shipped_weights(shipped) -> None:
     _, qmodel = shipped
     assert qmodel.doc["meta"]["weights_sha256"] == quantize.file_sha256(
-        MODEL_DIR / "weights.pt")
+        MODEL_DIR / "weights.safetensors")
 
 
 def test_int8_forward_is_composed_of_int8_ref_ops_only(tiny, monkeypatch) -> None:

@@ -29,7 +29,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                     "target grip force, MSE) on hil_sim demonstrations (--data sim, the "
                     "default: scripted grasps of the five objects in the plant and tactile "
                     "pad model, hil_sim.datasets.force_demos) or on the synthetic stand-in "
-                    "(--data synthetic, tfg.nn.synthetic). Writes weights.pt (plain "
+                    "(--data synthetic, tfg.nn.synthetic). Writes weights.safetensors (plain "
                     "state_dict) and config.json (config + normalisation + data).")
     fn.add_argument("--out", type=Path, default=Path(DEFAULT_MODEL_DIR),
                     help=f"checkpoint directory (default {DEFAULT_MODEL_DIR})")
@@ -71,7 +71,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="held-out samples for the error report (default 500)")
     q.add_argument("--qat-epochs", type=_non_negative_int, default=0,
                    help="quantization-aware fine-tuning epochs before PTQ; >0 rewrites "
-                        "weights.pt with the fine-tuned weights (default 0: PTQ only)")
+                        "weights.safetensors with the fine-tuned weights (default 0: PTQ only)")
     q.add_argument("--json", action="store_true", help="print the report as JSON")
     q.set_defaults(run=_run_quantize)
 

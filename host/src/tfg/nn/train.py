@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
-"""Training of the force network (MSE on the demonstrated force), checkpoints as
-``torch.save`` of a plain state_dict plus a JSON config that carries the normalisation
-statistics (no pickled objects; loaded with ``weights_only=True``).
+"""Training of the force network (MSE on the demonstrated force), checkpoints as a
+safetensors file of the state_dict plus a JSON config that carries the normalisation
+statistics (tensors and text only: nothing in a checkpoint runs when it is loaded).
 
 CPU only, small: the shipped model trains in seconds on two cores.
 """
@@ -22,7 +22,7 @@ from tfg.nn import synthetic
 from tfg.nn.model import ForceNet, ForceNetConfig, Normalisation, tactile_input
 
 CONFIG_FILE = "config.json"
-WEIGHTS_FILE = "weights.pt"
+WEIGHTS_FILE = "weights.safetensors"
 CHECKPOINT_FORMAT = "tfg-force-net/1"
 VALIDATION_SEED_OFFSET = 1_000_003
 """Held-out data uses seed + this, so it never overlaps the training draw."""
@@ -177,10 +177,13 @@ def train(cfg: ForceNetConfig | None = None, samples: int = 4000, epochs: int = 
 
 
 def save_checkpoint(model: ForceNet, out_dir: Path, training: dict | None = None) -> None:
-    """Write ``weights.pt`` (plain state_dict) and ``config.json`` (config + statistics)."""
+    """Write ``weights.safetensors`` (the state_dict: tensors only, nothing that runs when
+    loaded) and ``config.json`` (config + statistics)."""
+    from safetensors.torch import save_file
+
     out_dir.mkdir(parents=True, exist_ok=True)
     state = {k: v.detach().clone().contiguous() for k, v in model.state_dict().items()}
-    write_atomic(out_dir / WEIGHTS_FILE, lambda tmp: torch.save(state, tmp))
+    write_atomic(out_dir / WEIGHTS_FILE, lambda tmp: save_file(state, str(tmp)))
     doc = {"format": CHECKPOINT_FORMAT, "model": model.cfg.to_dict(),
            "training": training or {}}
     write_atomic(out_dir / CONFIG_FILE, json.dumps(doc, indent=2, sort_keys=True) + "\n")
@@ -203,12 +206,18 @@ def load_config(model_dir: Path) -> tuple[ForceNetConfig, dict]:
 
 
 def load_checkpoint(model_dir: Path) -> ForceNet:
-    """Rebuild a :class:`ForceNet` from ``config.json`` + ``weights.pt``."""
+    """Rebuild a :class:`ForceNet` from ``config.json`` + ``weights.safetensors``."""
+    from safetensors import SafetensorError
+    from safetensors.torch import load_file
+
     cfg, _ = load_config(model_dir)
     path = model_dir / WEIGHTS_FILE
     if not path.exists():
         raise ValueError(f"{path}: no such weights file")
-    state = torch.load(path, weights_only=True, map_location="cpu")
+    try:
+        state = load_file(str(path), device="cpu")
+    except SafetensorError as exc:
+        raise ValueError(f"{path}: not a safetensors file ({exc})") from None
     model = ForceNet(cfg)
     model.load_state_dict(state)
     model.eval()
