@@ -66,3 +66,21 @@ add_test(NAME fuzz_link_srv_smoke
          COMMAND fuzz_link_srv -runs=50000 -seed=1 -max_len=4096 ${TFG_FUZZ_SRV_SCRATCH}
                  ${CMAKE_CURRENT_SOURCE_DIR}/corpus/link_srv)
 set_tests_properties(fuzz_link_srv_smoke PROPERTIES FIXTURES_REQUIRED fuzz_srv_scratch)
+
+# Boot-time image check (firmware/core/image), wired the same way.
+add_executable(fuzz_image_check fuzz_image_check.c)
+target_compile_options(fuzz_image_check PRIVATE -fsanitize=fuzzer)
+target_link_options(fuzz_image_check PRIVATE -fsanitize=fuzzer)
+target_link_libraries(fuzz_image_check PRIVATE tfg_core)
+set(TFG_FUZZ_IMAGE_SCRATCH ${CMAKE_CURRENT_BINARY_DIR}/scratch_image_check)
+add_test(NAME fuzz_image_check_scratch_clean
+         COMMAND ${CMAKE_COMMAND} -E rm -rf ${TFG_FUZZ_IMAGE_SCRATCH})
+add_test(NAME fuzz_image_check_scratch_make
+         COMMAND ${CMAKE_COMMAND} -E make_directory ${TFG_FUZZ_IMAGE_SCRATCH})
+set_tests_properties(fuzz_image_check_scratch_clean PROPERTIES FIXTURES_SETUP fuzz_image_clean)
+set_tests_properties(fuzz_image_check_scratch_make PROPERTIES
+                     FIXTURES_REQUIRED fuzz_image_clean FIXTURES_SETUP fuzz_image_scratch)
+add_test(NAME fuzz_image_check_smoke
+         COMMAND fuzz_image_check -runs=100000 -seed=1 -max_len=4096 ${TFG_FUZZ_IMAGE_SCRATCH}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/image_check)
+set_tests_properties(fuzz_image_check_smoke PROPERTIES FIXTURES_REQUIRED fuzz_image_scratch)

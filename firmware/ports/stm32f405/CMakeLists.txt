@@ -29,7 +29,7 @@ set(linker_script ${port_dir}/stm32f405.ld)
 add_library(tfg_port_stm32 OBJECT
   startup.c fault.c clock.c gpio.c uart_brr.c text.c
   hal_time_stm32.c hal_uart_stm32.c debug_uart.c hal_console_stm32.c hal_nvm_stm32.c
-  board.c main.c)
+  board.c boot_image.c main.c)
 target_sources(tfg_port_stm32 PRIVATE hal_adc_stm32.c hal_gpio_stm32.c)
 target_sources(tfg_port_stm32 PRIVATE hal_sys_stm32.c)
 if(TFG_LINK STREQUAL "usb")
@@ -60,6 +60,10 @@ function(tfg_stm32_image name)
 
   set(elf $<TARGET_FILE:${name}>)
   set(out ${CMAKE_CURRENT_BINARY_DIR}/${name})
+  # The integrity trailer the board checks at boot, written before objcopy copies the ELF.
+  add_custom_command(TARGET ${name} POST_BUILD
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/image_stamp.py --elf ${elf}
+    VERBATIM)
   add_custom_command(OUTPUT ${out}.bin ${out}.hex ${out}.size.txt
     COMMAND ${CMAKE_OBJCOPY} -O binary ${elf} ${out}.bin
     COMMAND ${CMAKE_OBJCOPY} -O ihex ${elf} ${out}.hex
@@ -67,7 +71,7 @@ function(tfg_stm32_image name)
             --size ${CMAKE_SIZE} --elf ${elf}
             --flash-budget-kb ${TFG_FLASH_BUDGET_KB} --ram-budget-kb ${TFG_RAM_BUDGET_KB}
             --stamp ${out}.size.txt
-    DEPENDS ${name} ${port_dir}/size_report.py
+    DEPENDS ${name} ${port_dir}/size_report.py ${PROJECT_SOURCE_DIR}/tools/image_stamp.py
     COMMENT "objcopy + size budget: ${name}"
     VERBATIM)
   add_custom_target(${name}_outputs ALL DEPENDS ${out}.bin ${out}.hex ${out}.size.txt)
@@ -92,9 +96,19 @@ endif()
 add_test(NAME stm32_boots_in_qemu
   COMMAND ${Python3_EXECUTABLE} ${port_dir}/qemu_smoke.py
           --qemu ${TFG_QEMU_SYSTEM_ARM} --elf $<TARGET_FILE:tfg_fw>
-          --expect ${banner_re} --expect "board: ready" --reject "FAULT"
-          --channels ${console_channels} --timeout 10)
+          --expect ${banner_re} --expect "image: [0-9]+ bytes, crc32 [0-9A-Fa-fx]+ ok"
+          --expect "board: ready" --reject "FAULT" --channels ${console_channels} --timeout 10)
 set_tests_properties(stm32_boots_in_qemu PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 30)
+
+# One flipped bit in the code (4 KB into flash): the image check refuses it, the board halts
+# before the bus or the link starts, and the previous run's fault record names it.
+add_test(NAME stm32_refuses_a_corrupted_image_in_qemu
+  COMMAND ${Python3_EXECUTABLE} ${port_dir}/qemu_smoke.py
+          --qemu ${TFG_QEMU_SYSTEM_ARM} --elf $<TARGET_FILE:tfg_fw> --corrupt-at 4096
+          --expect "image: [0-9]+ bytes, crc32 [0-9A-Fa-fx]+ FAULT: CRC-32 mismatch"
+          --reject "board: ready" --channels ${console_channels} --timeout 10)
+set_tests_properties(stm32_refuses_a_corrupted_image_in_qemu PROPERTIES
+                     SKIP_RETURN_CODE 77 TIMEOUT 30)
 
 if(TFG_SEMIHOSTING)
   # As on a board with no debugger: the semihosting BKPT must be skipped, not crash.

@@ -4,6 +4,7 @@
 #include <stdbool.h>
 
 #include "board_wake.h"
+#include "boot_image.h"
 #include "clock.h"
 #include "debug_uart.h"
 #include "fault.h"
@@ -66,6 +67,7 @@ void board_init(void)
 {
     debug_uart_init();
     board_banner();
+    boot_image_verify(); // before the bus or the link starts: a bad image drives nothing
 
     fault_record_t previous;
     if (fault_take_previous(&previous)) {

@@ -29,6 +29,8 @@ static const char *fault_kind_name(uint32_t kind)
         return "unexpected-irq";
     case FAULT_KIND_MAIN_RETURNED:
         return "main-returned";
+    case FAULT_KIND_IMAGE_BAD:
+        return "image-bad";
     default:
         return "?";
     }

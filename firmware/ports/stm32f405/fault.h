@@ -17,6 +17,7 @@ typedef enum {
     FAULT_KIND_HARDFAULT = 1,      ///< HardFault (see cfsr/hfsr)
     FAULT_KIND_UNEXPECTED_IRQ = 2, ///< an exception with no handler; detail = exception number
     FAULT_KIND_MAIN_RETURNED = 3,  ///< main() returned
+    FAULT_KIND_IMAGE_BAD = 4,      ///< the flash image failed its CRC check; detail = status
 } fault_kind_t;
 
 /// Post-mortem record (registers as stacked by the core on exception entry).

@@ -16,6 +16,7 @@ import argparse
 import pathlib
 import re
 import shutil
+import struct
 import subprocess
 import sys
 import tempfile
@@ -23,6 +24,22 @@ import threading
 import time
 
 SKIP = 77
+FLASH_BASE = 0x08000000
+
+
+def corrupted_copy(elf: str, flash_offset: int, out: pathlib.Path) -> pathlib.Path:
+    """A copy of elf with one bit flipped in the byte flash_offset bytes into its image."""
+    data = bytearray(pathlib.Path(elf).read_bytes())
+    (phoff,) = struct.unpack_from("<I", data, 28)
+    phentsize, phnum = struct.unpack_from("<HH", data, 42)
+    for i in range(phnum):
+        p_type, off, _vaddr, paddr, filesz = struct.unpack_from("<IIIII", data,
+                                                                phoff + i * phentsize)
+        if p_type == 1 and paddr <= FLASH_BASE + flash_offset < paddr + filesz:
+            data[off + FLASH_BASE + flash_offset - paddr] ^= 0x01
+            out.write_bytes(bytes(data))
+            return out
+    raise SystemExit(f"qemu_smoke: flash offset {flash_offset} lies in no loaded segment of {elf}")
 
 
 def build_command(qemu: str, elf: str, usart1: pathlib.Path, usart2: pathlib.Path,
@@ -64,6 +81,8 @@ def main() -> int:
                     help="leave semihosting off, as on a board without a debugger")
     ap.add_argument("--icount", action="store_true", help="deterministic virtual time")
     ap.add_argument("--timeout", type=float, default=10.0, help="seconds")
+    ap.add_argument("--corrupt-at", type=int, default=None,
+                    help="boot a copy with one bit flipped this many bytes into the flash image")
     args = ap.parse_args()
 
     qemu = shutil.which(args.qemu)
@@ -77,7 +96,10 @@ def main() -> int:
     with tempfile.TemporaryDirectory(prefix="tfg_qemu_") as tmp:
         usart1 = pathlib.Path(tmp) / "usart1.bin"
         usart2 = pathlib.Path(tmp) / "usart2.txt"
-        cmd = build_command(qemu, args.elf, usart1, usart2, not args.no_semihosting,
+        elf = args.elf
+        if args.corrupt_at is not None:
+            elf = str(corrupted_copy(args.elf, args.corrupt_at, pathlib.Path(tmp) / "bad.elf"))
+        cmd = build_command(qemu, elf, usart1, usart2, not args.no_semihosting,
                             args.icount)
         print("qemu_smoke: " + " ".join(cmd))
         proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,

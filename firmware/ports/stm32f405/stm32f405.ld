@@ -19,6 +19,8 @@ tfg_stack_reserve = 8K;
 
 SECTIONS
 {
+    tfg_flash_start = ORIGIN(FLASH);
+
     .isr_vector ORIGIN(FLASH) :
     {
         KEEP(*(.isr_vector))
@@ -58,6 +60,17 @@ SECTIONS
         tfg_data_end = .;
     } > SRAM AT > FLASH
     tfg_data_load = LOADADDR(.data);
+
+    /* The integrity trailer (boot_image.c, filled in by firmware/tools/image_stamp.py):
+     * last in flash, right after the .data load image, so the bytes before it are the
+     * whole image and the .bin ends with it. */
+    .image_trailer : ALIGN(4)
+    {
+        KEEP(*(.image_trailer))
+    } > FLASH
+    ASSERT(SIZEOF(.image_trailer) == 0 ||
+           ADDR(.image_trailer) == tfg_data_load + SIZEOF(.data),
+           "the image trailer must follow the .data load image")
 
     .bss (NOLOAD) : ALIGN(4)
     {

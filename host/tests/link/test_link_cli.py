@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 import re
 import struct
+import zlib
 from pathlib import Path
 
 import pytest
@@ -127,8 +128,10 @@ def test_monitor_once_draws_the_screen(vg, capsys):
 
 
 def _bin_image(tmp_path: Path, size: int) -> Path:
+    """A BIN of size bytes: vector table, zeros, and the build's length + CRC-32 trailer."""
     p = tmp_path / "fw.bin"
-    p.write_bytes(struct.pack("<II", 0x20010000, 0x08000199) + bytes(size - 8))
+    body = struct.pack("<II", 0x20010000, 0x08000199) + bytes(size - 8 - 12)
+    p.write_bytes(body + struct.pack("<III", 0x49474654, len(body), zlib.crc32(body)))
     return p
 
 
@@ -144,11 +147,13 @@ def test_flash_dry_run_prints_the_exact_command_per_tool(tmp_path, capsys):
 
 def test_flash_checks_hex_and_refuses_what_does_not_fit(tmp_path, capsys):
     hexf = tmp_path / "fw.hex"
-    rec = bytes([4, 0x00, 0x00, 0x00, 0x01, 0x02, 0x03, 0x04])
-    data = bytes([len(rec) - 4]) + rec[1:]
+    body = bytes([1, 2, 3, 4])
+    rec = bytes([16, 0x00, 0x00, 0x00]) + body + struct.pack(
+        "<III", 0x49474654, len(body), zlib.crc32(body)
+    )
     lines = [
         ":020000040800F2",
-        ":" + (data + bytes([(-sum(data)) & 0xFF])).hex().upper(),
+        ":" + (rec + bytes([(-sum(rec)) & 0xFF])).hex().upper(),
         ":00000001FF",
     ]
     hexf.write_text("\n".join(lines) + "\n")

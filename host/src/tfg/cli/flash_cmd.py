@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """``tfg flash IMAGE``: check a firmware image (ELF, BIN or Intel HEX; its size against the
-flash budget), then run openocd, st-flash or dfu-util to write it (``--dry-run`` prints the
-command instead). With ``--port`` and dfu-util, the running firmware is first asked to restart
-into its ROM bootloader."""
+flash budget, its integrity trailer's length and CRC-32), then run openocd, st-flash or
+dfu-util to write it (``--dry-run`` prints the command instead). With ``--port`` and
+dfu-util, the running firmware is first asked to restart into its ROM bootloader."""
 
 from __future__ import annotations
 
@@ -14,7 +14,9 @@ import subprocess
 from dataclasses import dataclass
 from pathlib import Path
 
-FLASH_BASE = 0x08000000
+from tfg import fwimage
+
+FLASH_BASE = fwimage.FLASH_BASE
 """Where the STM32F405 runs the image from (its internal flash)."""
 FLASH_BUDGET_B = 256 * 1024
 """Flash the image may use: TFG_FLASH_BUDGET_KB of firmware/ports/stm32f405/CMakeLists.txt."""
@@ -40,8 +42,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "flash",
         help="write a firmware image to the gripper (openocd / st-flash / dfu-util)",
-        description="Check IMAGE (ELF, BIN or HEX; it must fit the flash budget and start at "
-        f"0x{FLASH_BASE:08X}), then write it with the chosen tool.",
+        description="Check IMAGE (ELF, BIN or HEX; it must fit the flash budget, start at "
+        f"0x{FLASH_BASE:08X} and end with the build's length + CRC-32 trailer), then write "
+        "it with the chosen tool.",
     )
     p.add_argument("image", help="tfg_fw.elf, tfg_fw.bin or tfg_fw.hex (build/stm32/ports/...)")
     p.add_argument(
@@ -59,66 +62,23 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(run=_run)
 
 
-def _elf_flash_size(data: bytes) -> tuple[int, int]:
-    """(bytes loaded into flash, lowest flash address) of an ARM ELF32 image."""
-    if data[4] != 1 or data[5] != 1:
-        raise ValueError("not a 32-bit little-endian ELF (the STM32F405 image is ELF32 LSB)")
-    (e_machine,) = struct.unpack_from("<H", data, 18)
-    if e_machine != 40:
-        raise ValueError(f"ELF for machine {e_machine}, not ARM (40): not a gripper image")
-    (phoff,) = struct.unpack_from("<I", data, 28)
-    phentsize, phnum = struct.unpack_from("<HH", data, 42)
-    if phentsize < 32 or phoff + phnum * phentsize > len(data):
-        raise ValueError(f"truncated: its program headers end past the file's {len(data)} bytes")
-    total, low = 0, None
-    for i in range(phnum):
-        p_type, off, _vaddr, paddr, filesz = struct.unpack_from(
-            "<IIIII", data, phoff + i * phentsize
+def _check_vector_table(data: bytes) -> None:
+    """Refuse a BIN that does not start with an STM32F405 vector table."""
+    if len(data) < 8:
+        raise ValueError("too short to hold a vector table")
+    sp, reset = struct.unpack_from("<II", data, 0)
+    in_flash = FLASH_BASE <= reset < FLASH_BASE + fwimage.FLASH_SIZE_B
+    if not 0x20000000 <= sp <= 0x20020000 or not in_flash:
+        raise ValueError(
+            f"does not start with an STM32F405 vector table (SP "
+            f"0x{sp:08X}, reset 0x{reset:08X})"
         )
-        if p_type == 1 and filesz > 0 and off + filesz > len(data):
-            # A cut-short download or copy: the tool would write whatever follows in memory.
-            raise ValueError(
-                f"truncated: segment {i} needs bytes up to {off + filesz}, the file has "
-                f"{len(data)} (copy or build it again)"
-            )
-        if p_type == 1 and filesz > 0:  # PT_LOAD: bytes stored at their load (flash) address
-            if not FLASH_BASE <= paddr < FLASH_BASE + 0x100000:
-                raise ValueError(f"loads at 0x{paddr:08X}, outside the flash at 0x{FLASH_BASE:08X}")
-            total = max(total, paddr + filesz - FLASH_BASE)
-            low = paddr if low is None else min(low, paddr)
-    if low is None:
-        raise ValueError("ELF has nothing to load")
-    return total - (low - FLASH_BASE), low
-
-
-def _hex_flash_size(text: str) -> tuple[int, int]:
-    """(span of flash bytes written, lowest address) of an Intel HEX image."""
-    upper, low, high, ended = 0, None, 0, False
-    for n, line in enumerate(text.splitlines(), 1):
-        line = line.strip()
-        if not line:
-            continue
-        try:
-            raw = bytes.fromhex(line[1:]) if line[0] == ":" else b""
-        except ValueError:
-            raw = b""
-        if len(raw) < 5 or len(raw) != raw[0] + 5 or sum(raw) & 0xFF:
-            raise ValueError(f"line {n} is not a valid Intel HEX record")
-        count, addr, rtype = raw[0], (raw[1] << 8) | raw[2], raw[3]
-        if rtype == 0 and count:
-            a = upper + addr
-            low = a if low is None else min(low, a)
-            high = max(high, a + count)
-        elif rtype == 4:
-            upper = ((raw[4] << 8) | raw[5]) << 16
-        elif rtype == 1:
-            ended = True
-            break
-    if low is None:
-        raise ValueError("HEX file has no data records")
-    if not ended:
-        raise ValueError("truncated: no end-of-file record (copy or build it again)")
-    return high - low, low
+    if not reset & 1 or reset - FLASH_BASE >= len(data):
+        # Thumb code runs from odd addresses; the reset handler lies inside the image.
+        raise ValueError(
+            f"truncated or damaged: reset vector 0x{reset:08X} is not Thumb code "
+            f"inside its {len(data)} bytes"
+        )
 
 
 def check_image(path: str | Path) -> Image:
@@ -130,28 +90,17 @@ def check_image(path: str | Path) -> Image:
     suffix = path.suffix.lower()
     try:
         if data[:4] == b"\x7fELF":
-            kind, (size, base) = "elf", _elf_flash_size(data)
+            kind, (flash, base) = "elf", fwimage.elf_flash_image(data)
         elif suffix == ".hex" or data[:1] == b":":
-            kind, (size, base) = "hex", _hex_flash_size(data.decode("ascii"))
+            kind, (flash, base) = "hex", fwimage.hex_flash_image(data.decode("ascii"))
         elif suffix == ".bin":
-            if len(data) < 8:
-                raise ValueError("too short to hold a vector table")
-            sp, reset = struct.unpack_from("<II", data, 0)
-            in_flash = FLASH_BASE <= reset < FLASH_BASE + 0x100000
-            if not 0x20000000 <= sp <= 0x20020000 or not in_flash:
-                raise ValueError(
-                    f"does not start with an STM32F405 vector table (SP "
-                    f"0x{sp:08X}, reset 0x{reset:08X})"
-                )
-            if not reset & 1 or reset - FLASH_BASE >= len(data):
-                # Thumb code runs from odd addresses; the reset handler lies inside the image.
-                raise ValueError(
-                    f"truncated or damaged: reset vector 0x{reset:08X} is not Thumb code "
-                    f"inside its {len(data)} bytes"
-                )
-            kind, size, base = "bin", len(data), FLASH_BASE
+            _check_vector_table(data)
+            kind, flash, base = "bin", data, FLASH_BASE
         else:
             raise ValueError("not an ELF, a .bin or an Intel .hex image")
+        size = len(flash)
+        if size <= FLASH_BUDGET_B and base == FLASH_BASE:
+            fwimage.check_trailer(flash)
     except (struct.error, IndexError, UnicodeDecodeError):
         raise ValueError(f"{path}: truncated or damaged image") from None
     except ValueError as exc:
