@@ -3,7 +3,7 @@
 
 from __future__ import annotations
 
-from hil_sim.faults import ALL_KINDS
+from hil_sim.faults import ALL_KINDS, MISSING_SERVO
 from hil_sim.scenarios.fault_campaign import run_fault_campaign
 
 
@@ -31,3 +31,33 @@ def test_campaign_checker_catches_a_firmware_that_accepts_corrupt_data(firmware_
                                      for k, v in real(rig).items()})
     report = fault_campaign.run_fault_campaign(cycles=200, p_fault=0.0)
     assert len(report.undetected_corruptions) == report.samples_checked > 300
+
+
+def test_every_missing_servo_is_charged_to_that_servo_at_a_high_fault_rate(firmware_lib):
+    """At p_fault 0.3 most missing servos are back before the cycle's retries end; the
+    firmware must still count a lost reply for that very servo."""
+    report = run_fault_campaign(cycles=2000, p_fault=0.3, seed=1)
+    assert report.faults_by_kind[MISSING_SERVO] > 80
+    assert report.unreported_faults == []
+    assert report.undetected_corruptions == []
+
+
+def test_campaign_checker_catches_a_firmware_that_does_not_name_the_missing_servo(
+        firmware_lib, monkeypatch):
+    # Hide the per-servo count from the checker: the missing servos are then unreported,
+    # though other counters still move (the check is per servo, not "anything changed").
+    from hil_sim import lockstep
+
+    real = lockstep.Firmware.feedback
+
+    def without_count(self, index):
+        fb = real(self, index)
+        fb.replies_lost = 0
+        return fb
+
+    monkeypatch.setattr(lockstep.Firmware, "feedback", without_count)
+    report = run_fault_campaign(cycles=600, p_fault=0.3, seed=1)
+    missing = report.faults_by_kind[MISSING_SERVO]
+    charged = missing - len(report.unobservable_faults)
+    assert missing > 20
+    assert [f.kind for f in report.unreported_faults] == [MISSING_SERVO] * charged

@@ -43,6 +43,8 @@ typedef struct {
     int32_t present_position; ///< Present Position (1/4096 rev)
     uint8_t present_temp_C;   ///< Present Temperature (degC, housing sensor)
     uint8_t hw_error_status;  ///< last Hardware Error Status read (bitfield, addr 70)
+    uint32_t replies_lost;    ///< status packets of this servo lost or refused, retried ones too
+                              ///< (count since init; never reset, so no loss goes unseen)
 } bus_feedback_t;
 
 /// Counters since init.

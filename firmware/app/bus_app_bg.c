@@ -139,6 +139,11 @@ void bus_bg_done(const dxl_result_t *res, uint32_t now_us)
     bus_app_t *a = &bus_app_g;
     uint8_t i = a->bg_servo;
     bus_srv_t *s = &a->srv[i];
+    // Every background request asks this one servo: a lost status is its own.
+    const dxl_reply_t *own = dxl_result_reply(res, s->id);
+    if (own != NULL && bus_reply_lost(own) && s->fb.replies_lost < UINT32_MAX) {
+        s->fb.replies_lost++;
+    }
     if (a->bg_kind == BUS_BG_WDT_CHECK) {
         const dxl_reply_t *r = dxl_result_reply(res, s->id);
         bool tripped = r != NULL && r->state == DXL_REPLY_OK && r->err == TFG_OK &&

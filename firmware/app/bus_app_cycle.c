@@ -141,9 +141,40 @@ static void bus_srv_failed(bus_srv_t *s, tfg_err_t err, uint32_t now_us)
     }
 }
 
+bool bus_reply_lost(const dxl_reply_t *r)
+{
+    return r->attempts > 0u || r->state != DXL_REPLY_OK || r->err == TFG_ERR_DEV_CRC;
+}
+
+// Charge each lost status to its servo. In a SYNC_READ the first silent servo mutes those
+// listed after it (ASSUMPTION in bus_app.c), so among the slots that lost a status only the
+// first one is charged for a loss its retry repaired; a later one is charged only if its
+// own retry failed too. A servo off the bus for less than a cycle is counted this way even
+// when the retries save the cycle.
+static void bus_cycle_count_lost(const dxl_result_t *res)
+{
+    bus_app_t *a = &bus_app_g;
+    bool culprit_seen = false;
+    for (uint8_t k = 0u; k < res->n_replies; k++) {
+        const dxl_reply_t *r = &res->replies[k];
+        if (!bus_reply_lost(r)) {
+            continue;
+        }
+        bool still_bad = r->state != DXL_REPLY_OK || r->err != TFG_OK;
+        for (uint8_t i = 0u; i < BUS_APP_N_SERVOS; i++) {
+            bus_srv_t *s = &a->srv[i];
+            if (s->id == r->id && (!culprit_seen || still_bad) && s->fb.replies_lost < UINT32_MAX) {
+                s->fb.replies_lost++;
+            }
+        }
+        culprit_seen = true;
+    }
+}
+
 void bus_cycle_done(const dxl_result_t *res, uint32_t now_us)
 {
     bus_app_t *a = &bus_app_g;
+    bus_cycle_count_lost(res);
     uint8_t n_good = 0u;
     for (uint8_t i = 0u; i < BUS_APP_N_SERVOS; i++) {
         bus_srv_t *s = &a->srv[i];

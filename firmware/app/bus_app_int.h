@@ -128,6 +128,9 @@ void bus_cycle_read(uint32_t now_us);
 /// The SYNC_READ (and its retries) finished with res.
 void bus_cycle_done(const dxl_result_t *res, uint32_t now_us);
 
+/// True if the status in r was lost, corrupted or refused at least once, retries included.
+bool bus_reply_lost(const dxl_reply_t *r);
+
 /// Give the gap before the next tick to recovery and probing; true if something started.
 bool bus_bg_schedule(uint32_t now_us);
 

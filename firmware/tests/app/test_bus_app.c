@@ -254,6 +254,43 @@ static void test_bus_app_detects_every_injected_fault_and_resumes(void **state)
     assert_int_equal(bus_app_state(), BUS_APP_RUNNING);
 }
 
+static void test_bus_app_charges_a_status_lost_once_to_its_servo_even_when_retried(void **state)
+{
+    (void)state;
+    start_two_servos();
+    check_truth = true;
+    run_until(now + 10u * PERIOD_US);
+    for (uint8_t id = 1u; id <= 2u; id++) {
+        (void)count_events(BUS_EV_FAULT, 0xFFu, NULL);
+        bus_feedback_t fb1, fb2;
+        bus_app_feedback(0u, &fb1);
+        bus_app_feedback(1u, &fb2);
+        bus_stats_t s0;
+        bus_app_stats(&s0);
+        fake_fault_t f = fake_uart_no_fault();
+        f.id = id;
+        f.swallow = true;
+        f.count = 1u; // one status only: the retry in the same cycle brings it back
+        uint32_t applied0 = fake_uart_faults_applied();
+        fake_uart_inject(&f);
+        while (fake_uart_faults_applied() == applied0) {
+            run_until(now + PERIOD_US);
+        }
+        run_until(now + 2u * PERIOD_US);
+        bus_stats_t s;
+        bus_app_stats(&s);
+        assert_int_equal(s.cycles_failed, s0.cycles_failed); // the retry hid it from the cycle
+        assert_int_equal(count_events(BUS_EV_FAULT, 0xFFu, NULL), 0u);
+        bus_feedback_t after1, after2;
+        bus_app_feedback(0u, &after1);
+        bus_app_feedback(1u, &after2);
+        // ...but not from the count of the servo whose status was lost, and only from its.
+        assert_int_equal(after1.replies_lost - fb1.replies_lost, id == 1u ? 1u : 0u);
+        assert_int_equal(after2.replies_lost - fb2.replies_lost, id == 2u ? 1u : 0u);
+    }
+    assert_int_equal(corrupt_accepted, 0u);
+}
+
 static void test_bus_app_drops_a_silent_servo_and_takes_it_back(void **state)
 {
     (void)state;
@@ -402,6 +439,8 @@ int main(void)
         cmocka_unit_test_setup(test_bus_app_sends_goal_pwm_clamped_to_the_pwm_limit, setup),
         cmocka_unit_test_setup(test_bus_app_wakes_exactly_at_the_next_tick_when_idle, setup),
         cmocka_unit_test_setup(test_bus_app_detects_every_injected_fault_and_resumes, setup),
+        cmocka_unit_test_setup(
+            test_bus_app_charges_a_status_lost_once_to_its_servo_even_when_retried, setup),
         cmocka_unit_test_setup(test_bus_app_drops_a_silent_servo_and_takes_it_back, setup),
         cmocka_unit_test_setup(test_bus_app_recovers_an_alert_while_the_other_servo_keeps_cycling,
                                setup),

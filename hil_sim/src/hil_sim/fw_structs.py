@@ -183,6 +183,7 @@ class BusFeedback(ctypes.Structure):
         ('present_position', ctypes.c_int32),
         ('present_temp_C', ctypes.c_uint8),
         ('hw_error_status', ctypes.c_uint8),
+        ('replies_lost', ctypes.c_uint32),
     ]
 
 

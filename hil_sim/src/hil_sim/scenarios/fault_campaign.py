@@ -7,6 +7,10 @@ Three questions, answered from the simulator's side of the wire:
   injector touched it);
 - every fault reported: each injected fault must show up in the firmware's
   error counters (bad packet, timeout, error status) or events while it lasts;
+  a missing servo must show up as that servo's own lost replies (``replies_lost``
+  of its feedback), not only as some counter moving. A servo that is off the bus
+  only while the firmware asks the other one cannot be seen by any firmware: such
+  faults are counted apart as unobservable;
 - recovery: after each fault ends, a cycle with feedback from both servos
   must follow within ``recovery_cycles`` cycles.
 """
@@ -19,7 +23,7 @@ import struct
 from dataclasses import dataclass, field
 
 from hil_sim.bus_rig import BusRig
-from hil_sim.faults import ALL_KINDS, FaultInjector, InjectedFault
+from hil_sim.faults import ALL_KINDS, MISSING_SERVO, FaultInjector, InjectedFault
 from hil_sim.scenarios.servo_pair import make_servo_pair, run_cfg
 from tfg.dxl import protocol2 as p2
 
@@ -37,6 +41,7 @@ class CampaignReport:
     samples_checked: int
     undetected_corruptions: list[str] = field(default_factory=list)
     unreported_faults: list[InjectedFault] = field(default_factory=list)
+    unobservable_faults: list[InjectedFault] = field(default_factory=list)
     slow_recoveries: list[tuple[InjectedFault, int]] = field(default_factory=list)
     worst_recovery_cycles: int = 0
     stats: dict[str, int] = field(default_factory=dict)
@@ -48,6 +53,8 @@ class CampaignReport:
             f"feedback samples checked against the servos' true replies: {self.samples_checked}",
             f"undetected corruptions: {len(self.undetected_corruptions)}",
             f"faults not reported by the firmware: {len(self.unreported_faults)}",
+            f"missing-servo faults no firmware could see (servo not asked while off the bus): "
+            f"{len(self.unobservable_faults)}",
             f"worst recovery: {self.worst_recovery_cycles} cycles after the fault ended "
             f"({len(self.slow_recoveries)} slower than the limit)",
             f"firmware counters: {self.stats}",
@@ -69,8 +76,9 @@ def run_fault_campaign(cycles: int = 10_000, baud_bps: int = 2_000_000, p_fault:
     faults = FaultInjector(seed=seed, p_fault=p_fault, kinds=kinds)
     rig.faults = faults
 
-    # Per 1 ms step: time, error evidence so far, good cycles so far.
-    steps: list[tuple[int, int, int]] = []
+    # Per 1 ms step: time, error evidence so far, good cycles so far, and per servo its
+    # lost replies so far.
+    steps: list[tuple[int, int, int, tuple[int, int]]] = []
     accepted: list[tuple[int, int, tuple]] = []  # (servo id, t_us, fields)
     last_t = [None, None]
     t0 = rig.now_ns
@@ -84,9 +92,11 @@ def run_fault_campaign(cycles: int = 10_000, baud_bps: int = 2_000_000, p_fault:
         st = rig.fw.stats()
         n_events += len(rig.fw.events())
         evidence = st.rx_errors + st.timeouts + st.dev_errors + n_events
-        steps.append((rig.now_ns, evidence, st.cycles_ok))
+        fbs = [rig.fw.feedback(i) for i in range(2)]
+        steps.append((rig.now_ns, evidence, st.cycles_ok, (fbs[0].replies_lost,
+                                                           fbs[1].replies_lost)))
         for i, servo_id in enumerate((1, 2)):
-            fb = rig.fw.feedback(i)
+            fb = fbs[i]
             if fb.valid and fb.t_us != last_t[i]:
                 last_t[i] = fb.t_us
                 accepted.append((servo_id, fb.t_us, (fb.present_pwm, fb.present_load,
@@ -99,6 +109,7 @@ def run_fault_campaign(cycles: int = 10_000, baud_bps: int = 2_000_000, p_fault:
         report.faults_by_kind[f.kind] = report.faults_by_kind.get(f.kind, 0) + 1
     _check_samples(rig, accepted, report)
     _check_faults(faults.log, steps, recovery_cycles, report)
+    _set_aside_unobservable(rig, report)
     return report
 
 
@@ -128,7 +139,7 @@ def _check_samples(rig: BusRig, accepted, report: CampaignReport) -> None:
 
 def _check_faults(log: list[InjectedFault], steps, recovery_cycles: int,
                   report: CampaignReport) -> None:
-    times = [t for t, _, _ in steps]
+    times = [t for t, _, _, _ in steps]
     starts = sorted(f.t_start_ns for f in log)
     for f in log:
         i0 = _step_at(times, f.t_start_ns)
@@ -136,6 +147,11 @@ def _check_faults(log: list[InjectedFault], steps, recovery_cycles: int,
         before = steps[i0 - 1][1] if i0 > 0 else 0
         # Evidence may land in the cycle after the fault (a timeout expires late).
         after = steps[min(i1 + 1, len(steps) - 1)][1]
+        if f.kind == MISSING_SERVO:
+            # Its own servo's count of lost replies, not evidence another fault left.
+            k = (1, 2).index(f.servo_id)
+            before = steps[i0 - 1][3][k] if i0 > 0 else 0
+            after = steps[min(i1 + 1, len(steps) - 1)][3][k]
         if after == before:
             report.unreported_faults.append(f)
         # Recovery: a cycle with feedback from both servos after the fault ended.
@@ -150,6 +166,36 @@ def _check_faults(log: list[InjectedFault], steps, recovery_cycles: int,
                 if extra > recovery_cycles:
                     report.slow_recoveries.append((f, extra))
                 break
+
+
+def _set_aside_unobservable(rig: BusRig, report: CampaignReport) -> None:
+    """Move the missing-servo faults during which nothing asked that servo out of the
+    unreported list: the servo was silent only where no reply of it was due."""
+    starts = [rec.t_request_ns for rec in rig.wire]
+    still = []
+    for f in report.unreported_faults:
+        if f.kind != MISSING_SERVO:
+            still.append(f)
+            continue
+        # The request that ends the fault is the last one starting before its end; the
+        # servo is back on the bus for it.
+        lo = bisect.bisect_left(starts, f.t_start_ns)
+        hi = bisect.bisect_right(starts, f.t_end_ns) - 1
+        asked = any(_asks(rig.wire[j].request, f.servo_id) for j in range(lo, hi))
+        (still if asked else report.unobservable_faults).append(f)
+    report.unreported_faults = still
+
+
+def _asks(request: bytes, servo_id: int) -> bool:
+    """Whether a request packet expects a status from servo_id."""
+    target, inst = request[4], request[7]
+    if target == servo_id:
+        return True
+    if target != 0xFE:
+        return False
+    if inst == p2.SYNC_READ:
+        return servo_id in request[12:-2]  # after address and length, before the CRC
+    return inst == p2.PING
 
 
 def _fault_between(starts: list[int], t0_ns: int, t1_ns: int) -> bool:
