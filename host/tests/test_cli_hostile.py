@@ -1,54 +1,20 @@
 # SPDX-License-Identifier: Apache-2.0
 """Hostile input to every numeric option of every command: nan, inf, negative and huge values
-are refused at the command line with one line on stderr and exit 2 (never a traceback)."""
+are refused at the command line with one line on stderr and exit 2 (never a traceback); so
+are truncated, binary and wrong-typed files given to every command that reads one. The cases
+come from tfg.cli.hostile, which `tfg bench bus-faults --record` also runs."""
 
 from __future__ import annotations
 
-import argparse
-import math
+from pathlib import Path
 
 import pytest
 
+from tfg.cli import hostile
 from tfg.cli.main import build_parser
 from tfg.cli.main import main as tfg
 
-HOSTILE = ("nan", "inf", "-inf", "1e999", "-1e999", "1e308", "-1", "99999999999999999999999")
-
-
-def _commands(parser: argparse.ArgumentParser, path: tuple[str, ...] = ()):
-    """(command words, its parser) for every leaf command."""
-    subs = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
-    if not subs:
-        yield path, parser
-        return
-    for name, child in subs[0].choices.items():
-        yield from _commands(child, path + (name,))
-
-
-def _numeric_options():
-    for path, p in _commands(build_parser()):
-        for action in p._actions:
-            if hasattr(action.type, "bounds"):
-                yield path, p, action
-
-
-OPTIONS = list(_numeric_options())
-
-
-def _argv(path, p, action, value: str) -> list[str]:
-    if action.option_strings:
-        return [*path, f"{action.option_strings[-1]}={value}"]
-    positionals = [a for a in p._actions if not a.option_strings]
-    before = ["X"] * positionals.index(action)  # placeholders for earlier positionals
-    return [*path, "--", *before, value]
-
-
-def _refused(value: str, lo: float, hi: float) -> bool:
-    try:
-        v = float(value)
-    except ValueError:
-        return True
-    return not math.isfinite(v) or not lo <= v <= hi
+OPTIONS = hostile.numeric_options()
 
 
 def test_the_table_covers_the_options_the_issue_names():
@@ -63,28 +29,50 @@ def test_the_table_covers_the_options_the_issue_names():
 
 
 def test_no_option_parses_a_bare_float_or_int():
-    for path, p in _commands(build_parser()):
+    for path, p in hostile.commands(build_parser()):
         for action in p._actions:
             if action.choices is None:  # a fixed list of choices bounds an int by itself
                 assert action.type not in (float, int), (path, action.option_strings)
 
 
 @pytest.mark.parametrize("path, p, action", OPTIONS,
-                         ids=[" ".join(path) + " " + (a.option_strings or [a.dest])[-1]
+                         ids=[" ".join(path) + " " + hostile.option_name(a)
                               for path, _, a in OPTIONS])
-def test_hostile_numbers_are_one_line_exit_2(path, p, action, capsys):
+def test_hostile_numbers_are_one_line_exit_2(path, p, action):
     lo, hi = action.type.bounds
-    for value in HOSTILE:
-        if not _refused(value, lo, hi):
-            continue  # e.g. -1 for a raw register value, which may be negative
-        with pytest.raises(SystemExit) as exc:
-            tfg(_argv(path, p, action, value))
-        err = capsys.readouterr().err
-        assert exc.value.code == 2, (value, err)
-        lines = err.strip().splitlines()
-        assert len(lines) == 1 and "Traceback" not in err, (value, err)
-        assert "error: argument" in lines[0] and repr(value) in lines[0], lines[0]
-        assert "--help" in lines[0]
+    tried = 0
+    for case in hostile.number_cases():
+        if case.command != " ".join(path) or case.target != hostile.option_name(action):
+            continue
+        tried += 1
+        out = hostile.run(case)
+        assert out.ok, (case.value, out.exit_code, out.stderr)
+        line = out.lines[0]
+        assert "error: argument" in line and repr(case.value) in line, line
+        assert "--help" in line
+    # Every value outside the range was tried (-1 may be fine, e.g. a raw register value).
+    assert tried == sum(hostile.out_of_range(v, lo, hi) for v in hostile.HOSTILE_NUMBERS) > 0
+
+
+def test_the_file_readers_cover_every_command_with_a_file_argument():
+    named = {r.command for r in hostile.FILE_READERS}
+    assert {"calib show", "calib push", "flash", "nn check", "export"} <= named
+
+
+@pytest.fixture(scope="module")
+def file_cases(tmp_path_factory) -> list[hostile.Case]:
+    return hostile.file_cases(Path(tmp_path_factory.mktemp("hostile_files")))
+
+
+@pytest.mark.parametrize("reader", range(len(hostile.FILE_READERS)),
+                         ids=[r.command for r in hostile.FILE_READERS])
+def test_hostile_files_are_one_line_exit_2(reader, file_cases):
+    mine = [c for c in file_cases if c.command == hostile.FILE_READERS[reader].command]
+    assert [c.value for c in mine] == list(hostile.FILE_KINDS)
+    for case in mine:
+        out = hostile.run(case)
+        assert out.ok, (case.value, out.exit_code, out.stderr)
+        assert "tfg: error:" in out.lines[0]
 
 
 @pytest.mark.parametrize("argv", [

@@ -4,6 +4,9 @@
 from __future__ import annotations
 
 import argparse
+import shlex
+import sys
+from pathlib import Path
 
 from tfg._sim import require_hil_sim
 from tfg.cli import args as cli_args
@@ -38,6 +41,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     faults.add_argument("--seed", type=cli_args.SEED, default=1, help="fault RNG seed (default 1)")
     faults.add_argument("--p-fault", type=cli_args.number(0.0, 1.0), default=0.05,
                         help="probability of a fault per request (default 0.05)")
+    faults.add_argument("--record", type=Path, default=None,
+                        help="instead: sweep p-fault 0.01..0.5 (--cycles each) and run the "
+                             "command line's hostile-input table; write JSON (and a .md "
+                             "beside) to this path, e.g. results/reliability.json")
     faults.set_defaults(run=_run_bus_faults)
 
 
@@ -54,9 +61,32 @@ def _run_bus(args: argparse.Namespace) -> int:
 def _run_bus_faults(args: argparse.Namespace) -> int:
     if args.cycles <= 0 or not 0.0 <= args.p_fault <= 1.0:
         raise ValueError("--cycles must be positive and --p-fault within 0..1")
+    if args.record is not None:
+        return _record_reliability(args)
     campaign = require_hil_sim("hil_sim.scenarios.fault_campaign")
     report = campaign.run_fault_campaign(cycles=args.cycles, seed=args.seed, p_fault=args.p_fault)
     print(report.render())
     clean = not (report.undetected_corruptions or report.unreported_faults
                  or report.slow_recoveries)
     return 0 if clean else 1
+
+
+def _record_reliability(args: argparse.Namespace) -> int:
+    from tfg.cli import bench_reliability, progress
+
+    def each(items, n):
+        return progress.steps(items, n, "fault rates", enabled=not args.quiet)
+
+    rows = bench_reliability.sweep(args.cycles, args.seed, each)
+    cases = bench_reliability.hostile_table()
+    command = "tfg " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+    bench_reliability.record(args.record, command, rows, cases)
+    for r in rows:
+        print(f"p_fault {r['p_fault']:<5} faults {r['faults']:>5}  unreported "
+              f"{r['unreported_faults']}  unobservable {r['unobservable_missing_servo']}  "
+              f"undetected {r['undetected_corruptions']}  worst recovery "
+              f"{r['worst_recovery_cycles']} cycles")
+    bad = sum(not c["ok"] for c in cases)
+    print(f"hostile input: {len(cases) - bad} of {len(cases)} refused in one line, exit 2")
+    print(f"wrote {args.record} and {args.record.with_suffix('.md')}")
+    return 0 if bad == 0 else 1

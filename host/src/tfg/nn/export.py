@@ -592,7 +592,12 @@ exactly); + proprio embedding; ReLU; FC {cfg.hidden}; FC 1 -> force [N] (int8) -
 def render(model_dir: Path) -> dict[str, str]:
     """File name -> generated text for the model in ``model_dir``."""
     qmodel = QModel.load(model_dir)
-    cm = build_cmodel(qmodel)
+    try:
+        cm = build_cmodel(qmodel)
+    except (TypeError, KeyError, IndexError, AttributeError) as exc:
+        # A hand-edited or damaged file: a field of the wrong type or missing.
+        raise ValueError(f"{model_dir / QMODEL_FILE}: malformed quantized model "
+                         f"({type(exc).__name__}: {exc})") from None
     return {HEADER: header_text(cm), SOURCE: source_text(cm), CARD: card_text(cm, model_dir)}
 
 

@@ -82,6 +82,10 @@ class QModel:
         except FileNotFoundError:
             raise ValueError(f"{path}: no quantized model (run `tfg quantize --model "
                              f"{model_dir}`)") from None
+        except json.JSONDecodeError as exc:
+            raise ValueError(f"{path}: not JSON ({exc})") from None
+        if not isinstance(doc, dict):
+            raise ValueError(f"{path}: a JSON {type(doc).__name__}, not a quantized model")
         if doc.get("format") != QMODEL_FORMAT:
             raise ValueError(f"{path}: format {doc.get('format')!r}, expected {QMODEL_FORMAT!r}")
         return cls(doc)
