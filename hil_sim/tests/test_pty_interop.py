@@ -115,3 +115,45 @@ def test_no_realtime_server_answers_at_once_and_still_ends_a_reboot():
     finally:
         proc.send_signal(signal.SIGTERM)
         assert proc.wait(timeout=10) == 0
+
+
+def test_a_baud_rate_write_takes_effect_on_the_line(server):
+    """The servo hears only a client at its own Baud Rate: after BAUD_RATE (address 8) is
+    set to 3 (1 Mbit/s), 57600 stops answering for that servo and 1 Mbit/s answers."""
+    sdk = pytest.importorskip("dynamixel_sdk")
+    _, path = server
+    port = sdk.PortHandler(path)
+    assert port.openPort() and port.setBaudRate(57600)
+    ph = sdk.PacketHandler(2.0)
+    try:
+        assert ph.ping(port, 1)[1:] == (sdk.COMM_SUCCESS, 0)
+        assert ph.write1ByteTxRx(port, 1, 8, 3) == (sdk.COMM_SUCCESS, 0)  # reply at 57600
+        assert ph.ping(port, 1)[1] == sdk.COMM_RX_TIMEOUT  # now at 1 Mbit/s: garbage to it
+        assert ph.ping(port, 2)[1:] == (sdk.COMM_SUCCESS, 0)  # the other one stayed
+        assert port.setBaudRate(1_000_000)
+        assert ph.ping(port, 1)[1:] == (sdk.COMM_SUCCESS, 0)
+        assert ph.read1ByteTxRx(port, 1, 8) == (3, sdk.COMM_SUCCESS, 0)
+        assert ph.ping(port, 2)[1] == sdk.COMM_RX_TIMEOUT
+        found, res = ph.broadcastPing(port)
+        assert res == sdk.COMM_SUCCESS and sorted(found) == [1]
+    finally:
+        port.closePort()
+
+
+def test_a_client_at_another_rate_than_the_servos_gets_no_answer():
+    sdk = pytest.importorskip("dynamixel_sdk")
+    proc = subprocess.Popen([*SERVER, "--ids", "5", "--baud", "115200"], stdout=subprocess.PIPE,
+                            text=True)
+    try:
+        port = sdk.PortHandler(proc.stdout.readline().strip())
+        ph = sdk.PacketHandler(2.0)
+        try:
+            for bps, answered in [(57600, False), (1_000_000, False), (115200, True)]:
+                assert port.openPort() and port.setBaudRate(bps)
+                assert (ph.ping(port, 5)[1] == sdk.COMM_SUCCESS) == answered, bps
+                port.closePort()
+        finally:
+            port.closePort()
+    finally:
+        proc.send_signal(signal.SIGTERM)
+        assert proc.wait(timeout=10) == 0

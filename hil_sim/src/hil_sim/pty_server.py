@@ -5,9 +5,14 @@
 ``/dev/pts/7``) as the first line of stdout, then serves Protocol 2.0 on it
 until SIGINT/SIGTERM. Open that path with DynamixelSDK, pyserial or ``tfg``.
 
-A pty has no bit rate: whatever baud the client opens, every servo hears it
-(``ServoBus(any_baud=True)``); Baud Rate register writes are still stored and
-the replies are timed at the servo's configured rate. With ``realtime`` the
+A pty carries no bits, but it does carry the client's line settings: the speed
+the client set (``termios`` on its end, read back on ours) is the rate it talks
+at. A servo hears only a client at its own Baud Rate (register 8; 57600 from the
+factory, XL430-W250-T e-manual); at any other rate it sees framing errors, drops
+what it had and does not answer, as on a real TTL line (``hil_sim.xl430.bus``).
+So a Baud Rate write takes effect: the old rate stops answering, the new one
+answers. The line starts at the servos' rate, so a client that never sets a
+speed is heard. Replies are timed at the servo's configured rate. With ``realtime`` the
 servo physics follows the wall clock and each reply byte is written no
 earlier than its simulated time; without it, replies go out at once and
 simulated time is the later of the wall clock and the traffic (each chunk
@@ -28,6 +33,7 @@ from collections import deque
 from collections.abc import Sequence
 from typing import TextIO
 
+from hil_sim.line_speed import line_bps, set_line_bps
 from hil_sim.xl430.bus import ServoBus, byte_end_ns
 from hil_sim.xl430.params import XL430Params
 from hil_sim.xl430.servo import XL430
@@ -47,9 +53,10 @@ def serve_pty(ids: Sequence[int] = (1, 2), baud_bps: int = 57600, realtime: bool
     (stdout); max_seconds: stop by itself after this long (tests). Returns 0."""
     out = sys.stdout if out is None else out
     servos = [XL430(i, params, baud_bps=baud_bps) for i in ids]
-    bus = ServoBus(servos, any_baud=True)
+    bus = ServoBus(servos)
     master, slave = os.openpty()
     tty.setraw(slave)
+    set_line_bps(slave, baud_bps)
     stop = {"flag": False}
 
     def on_signal(_signum, _frame) -> None:
@@ -93,7 +100,7 @@ def _loop(bus: ServoBus, master: int, realtime: bool, stop: dict, max_seconds: f
             except OSError:
                 data = b""  # EIO: no client has the pty open
             if data:
-                baud = bus.servos[0].baud_bps if bus.servos else 57600
+                baud = line_bps(master)
                 if realtime:
                     times = [now] * len(data)
                 else:
@@ -158,8 +165,8 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--ids", type=_parse_ids, default=(1, 2),
                     help="comma-separated servo IDs (default: 1,2)")
     ap.add_argument("--baud", type=_parse_baud, default=57600,
-                    help="initial Baud Rate of every servo in bit/s (default: 57600); a pty "
-                         "has no real bit rate, so any client baud is heard")
+                    help="initial Baud Rate of every servo in bit/s (default: 57600); a "
+                         "client at another rate is not heard, as on a real line")
     ap.add_argument("--supply-volts", type=float, default=None,
                     help="servo supply voltage in V (default: 12.0)")
     ap.add_argument("--no-realtime", action="store_true",
