@@ -25,8 +25,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     servos.add_argument("--ids", type=cli_args.servo_ids, default=(1, 2),
                         help="servo IDs, comma separated (default 1,2)")
     servos.add_argument("--baud", type=cli_args.baud, default=57600,
-                        help="Baud Rate register value the servos start with, bit/s "
-                             "(a pty carries any rate; default 57600)")
+                        help="Baud Rate register value the servos start with, bit/s; "
+                             "they answer only a client set to their rate (default 57600)")
     servos.set_defaults(run=_run_servos)
 
     demo = sim_sub.add_parser(
