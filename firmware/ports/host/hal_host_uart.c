@@ -60,6 +60,24 @@ uint32_t hal_uart_baud(void)
     return uart.baud_bps;
 }
 
+// Bytes already on their way (a late reply) that would land while we now drive the line
+// are lost too: the receiver is off for the whole of our request, not only when a reply
+// is handed over.
+static void host_uart_drop_rx_between(uint64_t t0_ns, uint64_t t1_ns)
+{
+    size_t keep = 0u;
+    for (size_t i = 0u; i < uart.n_rx; i++) {
+        timed_byte_t b = uart.rx[(uart.rx_head + i) % RX_CAP];
+        if (b.t_ns > t0_ns && b.t_ns <= t1_ns) {
+            uart.rx_collisions++;
+            continue;
+        }
+        uart.rx[(uart.rx_head + keep) % RX_CAP] = b;
+        keep++;
+    }
+    uart.n_rx = keep;
+}
+
 bool hal_uart_send(const uint8_t *bytes, size_t n)
 {
     uint64_t now_ns = sim_clock_now_ns();
@@ -72,6 +90,7 @@ bool hal_uart_send(const uint8_t *bytes, size_t n)
         uart.tx[uart.n_tx++] = (timed_byte_t){.byte = bytes[i], .t_ns = t_ns};
     }
     uart.line_free_ns = t_ns;
+    host_uart_drop_rx_between(now_ns, t_ns);
     if (tx_hook) {
         tx_hook();
     }
