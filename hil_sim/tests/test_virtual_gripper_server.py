@@ -43,3 +43,32 @@ def test_unknown_object_is_refused_before_any_pty_opens():
 
 def test_module_cli_rejects_a_bad_gap():
     assert main(["--gap-mm", "-1"]) == 2
+
+
+def test_a_silent_host_gets_the_simulation_in_batches_not_millisecond_slices(monkeypatch):
+    """After IDLE_AFTER_NS without host bytes the loop advances many milliseconds per call
+    (the CPU it saves is measured by hand, never asserted); before that, 1 ms slices."""
+    from hil_sim import virtual_gripper as vg
+
+    calls: list[int] = []  # simulated ns each run_until call advanced
+    real_build = vg.build_rig
+
+    def counting_rig(*args, **kwargs):
+        rig = real_build(*args, **kwargs)
+        run_until = rig.rig.run_until
+
+        def counted(t_ns: int) -> None:
+            t0 = rig.now_ns
+            run_until(t_ns)
+            calls.append(rig.now_ns - t0)
+
+        rig.rig.run_until = counted
+        return rig
+
+    monkeypatch.setattr(vg, "build_rig", counting_rig)
+    monkeypatch.setattr(vg, "IDLE_AFTER_NS", 100_000_000)
+    assert serve_virtual_gripper("tomato", 0, realtime=True, out=io.StringIO(),
+                                 max_seconds=0.6) == 0
+    slices = [dt for dt in calls if dt > 0]
+    assert max(slices[:20]) <= vg.STEP_NS  # busy at first: never more than a step per call
+    assert max(slices) >= 10 * vg.STEP_NS  # idle: batches of many steps

@@ -8,6 +8,7 @@ No protocol rules live here (access, ranges, torque lock): see ``servo.py``.
 from __future__ import annotations
 
 import re
+import struct
 
 from tfg.dxl import control_table as ct
 from tfg.dxl.control_table import Register
@@ -27,6 +28,18 @@ def _indirect_pairs() -> dict[int, Register]:
         if m:
             (addrs if m.group(1) == "ADDRESS" else datas)[int(m.group(2))] = r
     return {datas[n].addr: addrs[n] for n in datas if n in addrs}
+
+
+def _unpacker(reg: Register):
+    """unpack_from for the register's width and sign, little-endian as on the wire."""
+    code = {1: "b", 2: "h", 4: "i"}[reg.size]
+    return struct.Struct("<" + (code if reg.signed else code.upper())).unpack_from
+
+
+# Every physics step and every status reads registers: a compiled struct per register is
+# about twice as fast as slicing the bytes and converting them.
+_UNPACK = {r: _unpacker(r) for r in ct.REGISTERS}
+_BY_NAME = {r.name: (_UNPACK[r], r.addr) for r in ct.REGISTERS}
 
 
 class ControlTable:
@@ -50,7 +63,7 @@ class ControlTable:
 
     # -- typed access (no checks) ---------------------------------------------
     def get(self, reg: Register) -> int:
-        return int.from_bytes(self.mem[reg.addr:reg.addr + reg.size], "little", signed=reg.signed)
+        return _UNPACK[reg](self.mem, reg.addr)[0]
 
     def set(self, reg: Register, value: int) -> None:
         """Store ``value`` (wrapped to the register's width)."""
@@ -58,7 +71,8 @@ class ControlTable:
         self.mem[reg.addr:reg.addr + reg.size] = (value & mask).to_bytes(reg.size, "little")
 
     def __getitem__(self, name: str) -> int:
-        return self.get(ct.BY_NAME[name])
+        unpack, addr = _BY_NAME[name]
+        return unpack(self.mem, addr)[0]
 
     def __setitem__(self, name: str, value: int) -> None:
         self.set(ct.BY_NAME[name], value)
