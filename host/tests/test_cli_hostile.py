@@ -56,7 +56,8 @@ def test_hostile_numbers_are_one_line_exit_2(path, p, action):
 
 def test_the_file_readers_cover_every_command_with_a_file_argument():
     named = {r.command for r in hostile.FILE_READERS}
-    assert {"calib show", "calib push", "flash", "nn check", "export"} <= named
+    assert {"calib show", "calib push", "flash", "nn check", "export", "bench force",
+            "bench nn"} <= named
 
 
 @pytest.fixture(scope="module")

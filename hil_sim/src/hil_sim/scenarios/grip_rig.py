@@ -16,7 +16,6 @@ turns servo 1 CCW (+angle) and servo 2 CW (-angle); both mean "closing".
 from __future__ import annotations
 
 import functools
-import json
 import math
 from dataclasses import dataclass
 
@@ -412,12 +411,12 @@ def load_calib(spec: str) -> CalibTable | None:
         return None
     if spec == "rig":
         return plant_calibration()
-    try:
-        with open(spec, encoding="utf-8") as fh:
-            doc = json.load(fh)
-    except FileNotFoundError:
+    from pathlib import Path
+
+    from tfg.calib.record import load_calibration
+
+    if not Path(spec).is_file():
         raise ValueError(f"no calibration file {spec}: make one with `tfg calib force --sim "
-                         f"--unit sim_unit --out {spec}`, or pass --calib default") from None
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"{spec} is not JSON ({exc.msg} at line {exc.lineno})") from None
-    return CalibTable.from_doc(doc)
+                         f"--unit sim_unit --out {spec}`, or pass --calib default")
+    # The same checked reader as `tfg calib show`: one line on any damaged or wrong field.
+    return CalibTable.from_doc(load_calibration(spec))

@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import re
 import shutil
+import struct
 import subprocess
 import sys
 from pathlib import Path
@@ -62,12 +63,29 @@ def _default_elf() -> Path:
     return Path.cwd() / ELF_REL
 
 
+def _check_arm_elf(elf: Path) -> None:
+    """ValueError (one line) unless elf is an ARM ELF32 whose loaded bytes are all there:
+    QEMU would otherwise boot whatever it is and fail with a page of registers."""
+    from tfg import fwimage
+
+    data = elf.read_bytes()
+    if data[:4] != b"\x7fELF":
+        raise ValueError(f"{elf}: not an ELF image")
+    try:
+        fwimage.elf_segments(data)
+    except (struct.error, IndexError):
+        raise ValueError(f"{elf}: truncated or damaged ELF") from None
+    except ValueError as exc:
+        raise ValueError(f"{elf}: {exc}") from None
+
+
 def run_qemu_image(elf: Path, qemu: str, timeout_s: float) -> tuple[int, str, str]:
     """Boot a benchmark ELF on netduinoplus2 with exact instruction time.
 
     Returns (exit code, output, the command line run)."""
     if not elf.exists():
         raise RuntimeError(f"{elf} not found: run `make build` (the STM32 cross build)")
+    _check_arm_elf(elf)
     exe = shutil.which(qemu)
     if exe is None:
         raise RuntimeError(f"{qemu} not found: install qemu-system-arm")

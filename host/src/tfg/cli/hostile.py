@@ -15,6 +15,7 @@ import io
 import json
 import math
 import random
+import struct
 import zlib
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
@@ -113,6 +114,16 @@ def _nn_vectors() -> bytes:
     return vectors.dumps(vectors.generate(6, 1)).encode()
 
 
+def _arm_elf() -> bytes:
+    """A well-formed ARM ELF32 image: one loaded segment holding a stamped .bin."""
+    flash = _stamped_bin()
+    ident = b"\x7fELF" + bytes([1, 1, 1]) + bytes(9)
+    header = ident + struct.pack("<HHIIIIIHHHHHH", 2, 40, 1, 0x08000001, 52, 0, 0, 52, 32, 1,
+                                 40, 0, 0)
+    phdr = struct.pack("<IIIIIIII", 1, 84, 0x08000000, 0x08000000, len(flash), len(flash), 5, 4)
+    return header + phdr + flash
+
+
 def _wrong_json(sample: bytes) -> bytes:
     """The sample with every number turned into a string: valid JSON, wrong types."""
     def strings(v):
@@ -156,6 +167,9 @@ FILE_READERS = (
     FileReader("export", ("export", "--model", "{file}", "--check"), ".json",
                lambda: (ROOT / "models" / "force_net" / "quantized.json").read_bytes(),
                _wrong_json, in_dir="quantized.json"),
+    FileReader("bench force", ("bench", "force", "--calib", "{file}", "--samples", "1"), ".json",
+               lambda: (ROOT / "calib" / "sim_unit.json").read_bytes(), _wrong_json),
+    FileReader("bench nn", ("bench", "nn", "--elf", "{file}"), ".elf", _arm_elf, _wrong_bin),
 )
 """Every command that reads a file the user names."""
 
