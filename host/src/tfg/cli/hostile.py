@@ -13,6 +13,7 @@ import argparse
 import contextlib
 import io
 import json
+import logging
 import math
 import random
 import struct
@@ -219,9 +220,17 @@ class Outcome:
 def run(case: Case) -> Outcome:
     """Run a case in this process, capturing stdout and stderr."""
     err, out = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
-        try:
-            code = tfg_main(list(case.argv))
-        except SystemExit as exc:  # argparse refuses before any command runs
-            code = exc.code if isinstance(exc.code, int) else 1
+    # tfg's main points the "tfg" logger at the stderr of its call: give the caller's back.
+    log = logging.getLogger("tfg")
+    saved = (list(log.handlers), log.level, log.propagate)
+    try:
+        with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
+            try:
+                code = tfg_main(list(case.argv))
+            except SystemExit as exc:  # argparse refuses before any command runs
+                code = exc.code if isinstance(exc.code, int) else 1
+    finally:
+        log.handlers[:] = saved[0]
+        log.setLevel(saved[1])
+        log.propagate = saved[2]
     return Outcome(case, int(code), err.getvalue())
