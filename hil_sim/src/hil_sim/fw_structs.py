@@ -184,6 +184,7 @@ class BusFeedback(ctypes.Structure):
         ('present_temp_C', ctypes.c_uint8),
         ('supply_dV', ctypes.c_uint16),
         ('hw_error_status', ctypes.c_uint8),
+        ('replies_lost', ctypes.c_uint32),
     ]
 
 
