@@ -17,15 +17,15 @@ def make_servo_pair(ids: tuple[int, int] = (1, 2),
 
 
 def touchy_overload_params() -> XL430Params:
-    """A servo whose overload protection trips at 20 % of stall current after 3 s.
+    """A servo whose overload protection trips at 15 % of stall current after 3 s.
 
-    The firmware never drives harder than the 45 N ceiling (~34 % PWM), so the
-    default 90 % threshold cannot trip from a command (the firmware holds the
-    stall current near 26 %); units vary (an XM430 user
-    reported trips near 40 %), and this one lets tests and the demo exercise the
-    real trip -> alert -> recovery path through the physics.
+    The firmware never drives harder than its 45 N clamp (26 % PWM with a unit's own
+    table, 19 % without one), so the default 90 % threshold cannot trip from a
+    command; units vary (an XM430 user reported trips near 40 %), and this one lets
+    tests and the demo exercise the real trip -> alert -> recovery path through the
+    physics, with or without a calibration stored.
     """
-    return XL430Params().with_(overload_threshold_frac=0.20)
+    return XL430Params().with_(overload_threshold_frac=0.15)
 
 
 def run_cfg(fw, run_baud_bps: int, cycle_period_us: int = 1000, max_retries: int = 2):
