@@ -54,3 +54,13 @@ def test_campaign_samples_are_reproducible_one_by_one():
 def test_a_missing_calibration_file_says_how_to_make_one(tmp_path):
     with pytest.raises(ValueError, match="tfg calib force --sim"):
         load_calib(str(tmp_path / "nope.json"))
+
+
+def test_the_campaign_command_shows_its_grasps_unless_quiet(sim_unit, capsys):
+    args = ["--n", "1", "--kinds", "tofu", "--chip-n", "1", "--jobs", "1"]
+    assert gc.main(args) == 0
+    shown = capsys.readouterr()
+    assert shown.err.splitlines() == ["tfg: grasps: 1/1", "tfg: chips at 3 N: 1/1"]
+    assert "tofu" in shown.out
+    assert gc.main([*args, "-q"]) == 0
+    assert capsys.readouterr().err == ""

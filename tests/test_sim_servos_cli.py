@@ -37,6 +37,14 @@ def test_scan_finds_the_simulated_servos(sim_servos):
     found = json.loads(result.stdout)
     assert [(f["id"], f["baud_bps"], f["model"]) for f in found] == [(3, 57600, 1060),
                                                                      (7, 57600, 1060)]
+    assert "baud rates" not in result.stderr  # --json: no progress
+
+
+def test_piped_scan_shows_a_line_per_rate_tried(sim_servos):
+    result = run_tfg("servo", "scan", "--port", sim_servos, "--bauds", "57600,1000000")
+    assert result.returncode == 0, result.stderr
+    lines = result.stderr.splitlines()
+    assert lines == ["tfg: baud rates: 1/2", "tfg: baud rates: 2/2"], result.stderr
 
 
 def test_ping_of_a_simulated_servo(sim_servos):

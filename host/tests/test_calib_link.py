@@ -162,8 +162,10 @@ def test_cli_calibrates_a_virtual_gripper_through_its_ports_and_pushes(
                     "--push",
                 ]
             )
-            text = capsys.readouterr().out
+            shown = capsys.readouterr()
+            text = shown.out
             assert rc == 0, text
+            assert "tfg: calibration steps: 3/3" in shown.err  # piped: a line per step here
             with device_cmd._session(vg.path) as g:
                 stored_id = g.calib_get()[1]
     finally:
@@ -175,6 +177,29 @@ def test_cli_calibrates_a_virtual_gripper_through_its_ports_and_pushes(
     tol = max(0.02, doc["fit"]["residual_rms_N"], sim.fit.residual_rms_N)
     for a, b in zip(doc["table"], sim.doc["table"], strict=True):
         assert a["force_N"] == pytest.approx(b["force_N"], abs=tol)
+
+
+def test_quiet_calibration_over_the_link_shows_no_progress(tmp_path: Path, capsys) -> None:
+    _firmware_or_skip()
+    from hil_sim.load_cell_pty import LoadCellPty
+    from hil_sim.scenarios.grip_rig import PlantRig
+    from hil_sim.virtual_gripper import PtyGripper
+
+    rig = PlantRig(jaw_width_m=0.026, tactile=False)
+    cell = LoadCellPty(rig)
+    out = tmp_path / "quiet.json"
+    try:
+        with PtyGripper(rig) as vg:
+            rc = main(
+                ["-q", "calib", "force", "--port", vg.path, "--unit", "quiet", "--gauge",
+                 "serial", "--gauge-port", cell.path, "--pwm", "10,150", "--hold-ms", "100",
+                 "--out", str(out)]
+            )
+    finally:
+        cell.close()
+    shown = capsys.readouterr()
+    assert rc == 0, shown.err
+    assert out.exists() and "calibration steps" not in shown.err
 
 
 def test_cli_port_rules_are_one_line_each(capsys) -> None:

@@ -48,6 +48,7 @@ def test_cli_trains_and_quantizes_on_sim_by_default_and_records_the_data(tmp_pat
                               "--epochs", "1", "--val-samples", "12", "--out", str(out)],
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
+    assert "tfg: sim demonstrations: 52/52" in r.stderr.splitlines()  # piped: plain lines
     training = json.loads((out / "config.json").read_text())["training"]
     assert training["data"] == DATA_KINDS["sim"] and "--data sim" in training["command"]
     r = subprocess.run(cmd + ["quantize", "--model", str(out), "--calib-samples", "24",
@@ -78,3 +79,16 @@ def test_qat_fine_tunes_on_the_training_draw_of_the_models_data_set():
     assert np.array_equal(sim.force_N.numpy(), to_tensors(make_data("sim", 6, 2)).force_N.numpy())
     syn = qat_data(6, seed=2, data_kind="synthetic")
     assert not np.array_equal(sim.force_N.numpy(), syn.force_N.numpy())
+
+
+def test_quiet_training_says_nothing_while_it_generates(tmp_path: Path, capsys):
+    from tfg.cli.main import main
+
+    args = ["train", "force-net", "--samples", "20", "--epochs", "1", "--val-samples", "5"]
+    assert main(["-q", *args, "--out", str(tmp_path / "q")]) == 0
+    assert capsys.readouterr().err == ""
+    assert main([*args, "--out", str(tmp_path / "shown")]) == 0
+    lines = capsys.readouterr().err.splitlines()
+    done = [int(t.split(": ")[2].split("/")[0]) for t in lines if "sim demonstrations" in t]
+    assert done == sorted(done) and done[-1] == 25  # a line per trial here (15 samples each)
+    assert lines[len(done)].startswith("epoch 1/1: loss ")  # the epochs come after the data

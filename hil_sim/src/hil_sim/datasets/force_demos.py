@@ -305,11 +305,12 @@ def _trials(args: tuple[int, list[int], DemoConfig]) -> list[dict[str, list]]:
 
 
 def generate(n: int, seed: int = 0, cfg: DemoConfig | None = None,
-             workers: int = 1) -> DemoBatch:
+             workers: int = 1, on_samples=None) -> DemoBatch:
     """``n`` demonstration instants from consecutive trials, deterministic for ``seed``.
 
     Trial i grasps a fresh object of task ``TASKS[i % 5]``; the same seed gives the same
-    data whatever ``workers`` (processes) is."""
+    data whatever ``workers`` (processes) is. on_samples(count), if given, is told how many
+    of the n instants are ready as each trial finishes (a progress display)."""
     if n < 1:
         raise ValueError(f"sample count must be >= 1 (got {n})")
     if workers < 1:
@@ -324,13 +325,16 @@ def generate(n: int, seed: int = 0, cfg: DemoConfig | None = None,
             count = max(workers, math.ceil(1.1 * (n - have) / cfg.samples_per_trial))
             idx = list(range(next_trial, next_trial + count))
             next_trial += count
-            chunks = [(seed, idx[w::workers], cfg) for w in range(workers)]
-            results = pool.map(_trials, chunks) if pool else map(_trials, chunks)
-            by_trial = {r["trial"][0]: r for chunk in results for r in chunk if r["trial"]}
-            for i in idx:
-                if i in by_trial:
-                    parts.append(by_trial[i])
-                    have += len(by_trial[i]["trial"])
+            # One job per trial, results in order: each finished trial can be counted.
+            jobs = [(seed, [i], cfg) for i in idx]
+            chunk = max(1, len(jobs) // (4 * workers))
+            results = pool.map(_trials, jobs, chunksize=chunk) if pool else map(_trials, jobs)
+            for (trial,) in results:
+                if trial["trial"]:
+                    parts.append(trial)
+                    have += len(trial["trial"])
+                if on_samples is not None:
+                    on_samples(min(have, n))
     finally:
         if pool:
             pool.shutdown()

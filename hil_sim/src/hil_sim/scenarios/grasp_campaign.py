@@ -32,7 +32,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import sys
 import time
 from collections import Counter
 from concurrent.futures import ProcessPoolExecutor
@@ -172,21 +171,16 @@ def _job(args: tuple) -> Trial:
 
 def run_campaign(calib: CalibTable | None, kinds: tuple[str, ...] = KINDS, n: int = 100,
                  seed: int = 0, jobs: int = 1, protocol: Protocol = Protocol(),
-                 target_mN: int | None = None, progress=None) -> list[Trial]:
+                 target_mN: int | None = None, each=None) -> list[Trial]:
     """n objects of each kind (window middle unless target_mN), in jobs processes (each
     loads its own firmware: the lockstep library holds one instance per process);
-    progress(text) is told as each kind finishes."""
+    each(trials, count), if given, wraps the stream of finished trials (a progress display)."""
     work = [(k, i, seed, calib, target_mN, protocol) for k in kinds for i in range(n)]
+    wrap = each or (lambda it, count: it)
     if jobs <= 1:
-        return [_job(w) for w in work]
-    out = []
+        return list(wrap((_job(w) for w in work), len(work)))
     with ProcessPoolExecutor(jobs, mp_context=get_context("spawn")) as pool:
-        for trial in pool.map(_job, work, chunksize=4):
-            out.append(trial)
-            if progress is not None and (len(out) % n == 0):
-                progress(f"{trial.kind}: {sum(t.held for t in out if t.kind == trial.kind)} "
-                         f"of {n} held")
-    return out
+        return list(wrap(pool.map(_job, work, chunksize=4), len(work)))
 
 
 @dataclass
@@ -260,6 +254,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--json", default=None, help="write every trial here")
     ap.add_argument("--tactile", action="store_true",
                     help="simulate the tactile pads too (their events join the grasp)")
+    ap.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
     args = ap.parse_args(argv)
     kinds = tuple(k.strip() for k in args.kinds.split(",") if k.strip())
     unknown = [k for k in kinds if k not in KINDS]
@@ -271,13 +266,17 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as exc:
         ap.error(str(exc))
     t_wall = time.time()
-    def progress(text: str) -> None:
-        print(f"  {text} ({time.time() - t_wall:.0f} s)", file=sys.stderr, flush=True)
+    from tfg.cli import progress
+
+    def shown_as(what: str):
+        return lambda items, count: progress.steps(items, count, what, enabled=not args.quiet)
 
     protocol = Protocol(tactile=args.tactile)
-    trials = run_campaign(calib, kinds, args.n, args.seed, args.jobs, protocol, progress=progress)
+    trials = run_campaign(calib, kinds, args.n, args.seed, args.jobs, protocol,
+                          each=shown_as("grasps"))
     chip = (run_campaign(calib, ("chip",), args.chip_n, args.seed + 1, args.jobs, protocol,
-                         target_mN=CHIP_BREAK_mN) if args.chip_n > 0 else None)
+                         target_mN=CHIP_BREAK_mN, each=shown_as("chips at 3 N"))
+            if args.chip_n > 0 else None)
     print(f"calibration: {args.calib}; {args.n} objects per type, seed {args.seed}"
           + ("; tactile pads simulated" if args.tactile else ""))
     for line in report_lines(summarise(trials), chip):

@@ -205,10 +205,12 @@ def run_link(
     gauge_width_mm: float = 20.0,
     hold_ms: int = HOLD_MS,
     touched=None,
+    each=None,
 ) -> LinkResult:
     """The procedure on dev. reader.read(pwm) -> N once the step is held; touched(): the
     approach's contact test (default: the fingers stall); geometry: the active record's
-    pos_open_counts / travel_um_per_rev / width_open_um, kept."""
+    pos_open_counts / travel_um_per_rev / width_open_um, kept; each(steps, n), if given,
+    wraps the stream of PWM steps (a progress display)."""
     from tfg.calib.procedure import check_steps
 
     check_steps(pwms)  # before anything moves
@@ -224,7 +226,8 @@ def run_link(
         breakaway = measure_breakaway(dev)
         log.info("breakaway: %d counts", breakaway)
         approach(dev, gauge_width_mm, touched or stalled(dev))
-        for k, pwm in enumerate(pwms, 1):
+        wrap = each or (lambda it, n: it)
+        for k, pwm in wrap(enumerate(pwms, 1), len(pwms)):
             dev.drive(pwm)
             dev.wait(hold_ms / 1000)
             raw.append((pwm, float(reader.read(pwm))))

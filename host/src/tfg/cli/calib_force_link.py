@@ -16,7 +16,7 @@ def run(args: argparse.Namespace) -> int:
     from tfg.calib.plot import plot_calibration
     from tfg.calib.procedure import DEFAULT_PWMS, document
     from tfg.calib.record import save_calibration
-    from tfg.cli import device_cmd
+    from tfg.cli import device_cmd, progress
     from tfg.link.calib_record import RecordError, decode_record, encode_record
 
     gauge = "manual" if args.gauge == "interactive" else args.gauge
@@ -51,6 +51,11 @@ def run(args: argparse.Namespace) -> int:
                 gauge_width_mm=args.gauge_width_mm,
                 hold_ms=args.hold_ms,
                 touched=touched,
+                # A person typing each reading sees how far they are; a bar would garble
+                # the prompts.
+                each=lambda items, n: progress.steps(
+                    items, n, "calibration steps", enabled=gauge == "serial" and not args.quiet
+                ),
             )
         finally:
             if isinstance(reader, SerialGauge):

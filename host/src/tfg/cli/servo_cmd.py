@@ -57,10 +57,15 @@ def _baud_list(text: str) -> tuple[int, ...]:
 
 
 def _run_scan(args: argparse.Namespace) -> int:
+    from tfg.cli import progress
     from tfg.servo.scan import SCAN_ORDER_BPS, scan
 
     cli_args.check_port(args.port, _PORT_HINT)
-    found = scan(args.port, args.bauds or SCAN_ORDER_BPS)
+
+    def each(bauds, n):
+        return progress.steps(bauds, n, "baud rates", enabled=not (args.json or args.quiet))
+
+    found = scan(args.port, args.bauds or SCAN_ORDER_BPS, each=each)
     if args.json:
         output.emit([asdict(f) for f in found])
     else:

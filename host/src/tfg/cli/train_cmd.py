@@ -92,6 +92,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 def _run_train(args: argparse.Namespace) -> int:
     import torch
 
+    from tfg.cli import progress
     from tfg.nn.model import ForceNetConfig
     from tfg.nn.train import DATA_KINDS, save_checkpoint, train
 
@@ -99,10 +100,17 @@ def _run_train(args: argparse.Namespace) -> int:
         torch.set_num_threads(args.threads)
     if not args.lr > 0:
         raise ValueError(f"--lr must be > 0 (got {args.lr})")
-    result = train(ForceNetConfig(attention=args.attention), samples=args.samples,
-                   epochs=args.epochs, seed=args.seed, batch_size=args.batch_size, lr=args.lr,
-                   val_samples=args.val_samples, log=lambda line: print(line, file=sys.stderr),
-                   data_kind=args.data, workers=args.workers)
+    # The synthetic stand-in is drawn at once: only the simulated demonstrations take a while.
+    meter = progress.Meter(args.samples + args.val_samples, "sim demonstrations",
+                           enabled=args.data == "sim" and not args.quiet, unit="sample")
+    try:
+        result = train(ForceNetConfig(attention=args.attention), samples=args.samples,
+                       epochs=args.epochs, seed=args.seed, batch_size=args.batch_size,
+                       lr=args.lr, val_samples=args.val_samples,
+                       log=None if args.quiet else lambda line: print(line, file=sys.stderr),
+                       data_kind=args.data, workers=args.workers, on_samples=meter.to)
+    finally:
+        meter.close()
     command = (f"tfg train force-net --out {args.out} --samples {args.samples} "
                f"--epochs {args.epochs} --seed {args.seed} --batch-size {args.batch_size} "
                f"--lr {args.lr} --attention {args.attention} --data {args.data}")

@@ -53,18 +53,23 @@ DATA_KINDS = {
 """Training data sets by ``--data`` name, with the description recorded in config.json."""
 
 
-def make_data(kind: str, n: int, seed: int, workers: int = 1) -> synthetic.SyntheticBatch:
+def make_data(kind: str, n: int, seed: int, workers: int = 1,
+              on_samples: Callable[[int], None] | None = None) -> synthetic.SyntheticBatch:
     """``n`` samples of data set ``kind`` (see DATA_KINDS); both give the same arrays.
 
     "sim" runs scripted grasps in the plant + tactile pad model (about 10 ms of CPU per
-    sample; ``workers`` processes share the trials, same result for any count)."""
+    sample; ``workers`` processes share the trials, same result for any count);
+    on_samples(count) is told how many samples are ready as they come (a progress display)."""
     if kind == "synthetic":
-        return synthetic.generate(n, seed)
+        batch = synthetic.generate(n, seed)
+        if on_samples is not None:
+            on_samples(n)
+        return batch
     if kind == "sim":
         from tfg._sim import require_hil_sim
 
         force_demos = require_hil_sim("hil_sim.datasets.force_demos")
-        demos = force_demos.generate(n, seed, workers=workers)
+        demos = force_demos.generate(n, seed, workers=workers, on_samples=on_samples)
         return synthetic.SyntheticBatch(task=demos.task, tactile_now=demos.tactile_now,
                                         tactile_prev=demos.tactile_prev, image=demos.image,
                                         proprio=demos.proprio, force_N=demos.force_N,
@@ -136,14 +141,22 @@ def rmse_N(model: ForceNet, data: Tensors) -> float:
 def train(cfg: ForceNetConfig | None = None, samples: int = 4000, epochs: int = 30,
           seed: int = 0, batch_size: int = 128, lr: float = 5e-3, val_samples: int = 1000,
           log: Callable[[str], None] | None = None, data_kind: str = "synthetic",
-          workers: int = 1) -> TrainResult:
-    """Train on ``samples`` instants of ``data_kind``; RMSE on a held-out draw of it."""
+          workers: int = 1,
+          on_samples: Callable[[int], None] | None = None) -> TrainResult:
+    """Train on ``samples`` instants of ``data_kind``; RMSE on a held-out draw of it.
+
+    on_samples(count) is told how many of the samples + val_samples are generated so far."""
     if samples < 2 or epochs < 1 or batch_size < 1:
         raise ValueError("need samples >= 2, epochs >= 1 and batch size >= 1")
     start = time.perf_counter()
     torch.manual_seed(seed)
-    data = to_tensors(make_data(data_kind, samples, seed, workers))
-    val_batch = make_data(data_kind, val_samples, seed + VALIDATION_SEED_OFFSET, workers)
+
+    def counted_from(offset: int) -> Callable[[int], None] | None:
+        return None if on_samples is None else (lambda done: on_samples(offset + done))
+
+    data = to_tensors(make_data(data_kind, samples, seed, workers, counted_from(0)))
+    val_batch = make_data(data_kind, val_samples, seed + VALIDATION_SEED_OFFSET, workers,
+                          counted_from(samples))
     val = to_tensors(val_batch)
     cfg = replace(cfg or ForceNetConfig(), norm=compute_normalisation(data))
     model = ForceNet(cfg)

@@ -25,11 +25,14 @@ class FoundServo:
 
 
 def scan(port: str, bauds_bps: tuple[int, ...] = SCAN_ORDER_BPS,
-         timeout_s: float = 0.25) -> list[FoundServo]:
-    """Broadcast-PING at each baud rate; raises ServoLinkError naming what was tried if none."""
+         timeout_s: float = 0.25, each=None) -> list[FoundServo]:
+    """Broadcast-PING at each baud rate; raises ServoLinkError naming what was tried if none.
+
+    each(bauds, n), if given, wraps the stream of rates tried (a progress display)."""
     found: list[FoundServo] = []
+    wrap = each or (lambda it, n: it)
     with DxlClient(port, bauds_bps[0], timeout_s) as client:
-        for baud in bauds_bps:
+        for baud in wrap(bauds_bps, len(bauds_bps)):
             client.set_baud(baud)
             replies = client.broadcast_ping()
             log.info("%d bit/s: %d servo(s) answered", baud, len(replies))
