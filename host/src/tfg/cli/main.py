@@ -1,4 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
+# PYTHON_ARGCOMPLETE_OK  (argcomplete's global completion looks for this marker)
 """Entry point of ``tfg``: subcommands, one-line errors, exit codes.
 
 Exit codes: 0 ok, 1 the operation failed (e.g. a servo never answered),
@@ -80,8 +81,19 @@ def _setup_logging(verbose: int, quiet: bool) -> None:
     root.propagate = False
 
 
+def complete(parser: argparse.ArgumentParser, exit_method=os._exit, output_stream=None) -> None:
+    """Answer the shell's tab completion (argcomplete) and exit, when the shell asks for it;
+    on an ordinary run return at once, argcomplete not even imported."""
+    if "_ARGCOMPLETE" not in os.environ:
+        return
+    import argcomplete
+
+    argcomplete.autocomplete(parser, exit_method=exit_method, output_stream=output_stream)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
+    complete(parser)
     args = parser.parse_args(argv)
     _setup_logging(args.verbose, args.quiet)
     try:
