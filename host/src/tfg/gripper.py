@@ -34,6 +34,7 @@ from tfg.tactile.stream import TactileFrame
 log = logging.getLogger(__name__)
 
 TACTILE_FRAMES_KEPT = 256  # full tactile frames kept until tactile_frames() takes them
+DELIM_BYTE = bytes([msgs.FRAMING_DELIM])  # ends a frame on the wire (COBS)
 KEEPALIVE_S = 0.25  # the firmware's host watchdog is 1 s: say we are here well within it
 
 
@@ -187,6 +188,7 @@ class Gripper:
         self.auto_reconnect = reconnect
         self.reconnect_timeout_s = reconnect_timeout_s
         self.reconnects = 0
+        self.resyncs = 0  # times the link fell silent with the port there and came back
         self._telemetry_cfg: msgs.TelemetryConfig | None = None
         self._enc = FrameEncoder()
         self._dec = FrameDecoder(Direction.TO_HOST)
@@ -287,11 +289,13 @@ class Gripper:
         wire = self._enc.frame(msg)
         seq = (self._enc.next_seq - 1) & 0xFFFF
         epoch = self.reconnects
-        for _ in range(1 + self.retries):
+        for attempt in range(1 + self.retries):
             # After a regained port the same frame goes again (same sequence number): the
             # device, still in our session (reconnect checked), answers a command it already
-            # had with its first answer and does not run it twice.
-            self._write(wire)
+            # had with its first answer and does not run it twice. A retry starts with a
+            # delimiter: bytes the device took for the start of a frame (noise on the line)
+            # end there, instead of swallowing this frame too.
+            self._write(wire if attempt == 0 else DELIM_BYTE + wire)
             regained = self.reconnects != epoch
             epoch = self.reconnects
             self._last_tx = self.t.clock()
@@ -387,7 +391,12 @@ class Gripper:
         log.warning("%s came back: handshaking again (reconnect %d)", self._where(),
                     self.reconnects)
         self._restore_pending = self._telemetry_cfg is not None
-        r = self._hello()
+        return self._same_session(self._hello(), pending, before, old)
+
+    def _same_session(self, r: msgs.Message, pending: str | None, before: int,
+                      old: DeviceInfo | None) -> DeviceInfo:
+        """Accept the handshake reply r after the link was lost, checking that the device is
+        still the one, in the session, it was (before: its uptime then, ms)."""
         why = None
         if isinstance(r, msgs.Ack) and r.err == Err.LINK_STALE:
             why = "another host used it meanwhile"
@@ -403,6 +412,30 @@ class Gripper:
             self._restore()
             raise DeviceRestarted(self._restarted_text(why, pending))
         return info
+
+    def _ride_out_silence(self) -> None:
+        """The gripper stopped answering while its port stayed (line noise swallowing the
+        frames both ways, a stalled pipe): handshake again until it answers, for up to
+        reconnect_timeout_s as after an unplug, then restore the telemetry rate."""
+        before, old = self._device_uptime_ms(), self.info
+        end = self.t.clock() + self.reconnect_timeout_s
+        log.warning("%s: no answer; waiting for the gripper to answer again (up to %g s)",
+                    self._where(), self.reconnect_timeout_s)
+        while True:
+            try:
+                r = self._request(msgs.Hello(PROTO_VERSION, SCHEMA_HASH), msgs.HelloReply)
+                break
+            except LinkTimeout:
+                if self.t.clock() >= end:
+                    raise LinkTimeout(
+                        f"{self._where()}: the gripper has not answered for "
+                        f"{self.reconnect_timeout_s:g} s though the port is there (line "
+                        "noise on the cable, or its firmware stopped?)") from None
+        self.resyncs += 1
+        log.warning("%s answers again: resynchronised (%d)", self._where(), self.resyncs)
+        self._restore_pending = self._telemetry_cfg is not None
+        self._same_session(r, None, before, old)
+        self._restore()
 
     def _restarted_text(self, why: str, pending: str | None) -> str:
         lost = (f"`{pending}` was not sent again (it may or may not have run)"
@@ -616,9 +649,15 @@ class Gripper:
 
     # -- telemetry -----------------------------------------------------------------------------
     def poll(self, timeout_s: float = 0.0) -> None:
-        """Read what arrived (waiting up to timeout_s); pings when the link has been quiet."""
+        """Read what arrived (waiting up to timeout_s); pings when the link has been quiet.
+        With reconnect, a ping that gets no answer is ridden out (see _ride_out_silence)."""
         if self.t.clock() - self._last_tx >= KEEPALIVE_S:
-            self.ping()
+            try:
+                self.ping()
+            except LinkTimeout:
+                if not self.auto_reconnect:
+                    raise
+                self._ride_out_silence()
         self._pump(timeout_s)
 
     def wait(self, seconds: float) -> None:

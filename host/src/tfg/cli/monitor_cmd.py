@@ -85,7 +85,8 @@ def _run(args: argparse.Namespace) -> int:
     if count is not None and count <= 0:
         raise ValueError(f"--count must be at least 1 (got {count})")
     live = count is None and not args.json and sys.stdout.isatty()
-    # An unplug does not end the view: the port is re-opened when it comes back (30 s).
+    # An unplug does not end the view: the port is re-opened when it comes back (30 s);
+    # nor does noise that swallows the link's frames: it handshakes until answered.
     with device_cmd._session(args.port, reconnect=True) as g:
         g.configure_telemetry(state_hz=max(args.rate, 1.0), link_status_period_ms=500)
         shown = 0
