@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tfg.tactile.flexitac import MARKER, FlexiTacReader, encode, to_pads
+from tfg.tactile.flexitac import MARKER, FlexiTacReader, encode, frame_taxels, to_pads
 
 ROWS, COLS = 16, 32
 
@@ -99,3 +99,22 @@ def test_where_the_package_returns_a_misaligned_frame_ours_drops_it():
     ours = FlexiTacReader(ROWS, COLS).feed(data)
     assert not any((t == f[1]).all() for t in theirs[:1])  # theirs: shifted garbage first
     assert len(ours) == 1 and (ours[0] == f[1]).all()
+
+
+@pytest.mark.parametrize("rows", [12, 16])
+def test_the_frame_length_is_read_off_the_marker_spacing(rows):
+    rng = np.random.default_rng(rows)
+    frames = [rng.integers(0, 256, (rows, COLS), dtype=np.uint8) for _ in range(6)]
+    frames[2][5, 7:9] = (0xAA, 0x55)  # a marker inside the data does not fool it
+    data = b"\x13\x37" + b"".join(encode(f) for f in frames)
+    assert frame_taxels(data) == rows * COLS
+
+
+def test_too_few_or_no_markers_give_no_frame_length():
+    f = _frames(3, 4)
+    assert frame_taxels(b"".join(encode(x) for x in f)) is None  # three markers: not settled
+    rng = np.random.default_rng(9)
+    noise = bytearray(rng.integers(0, 256, 20000, dtype=np.uint8).tobytes())
+    for at in rng.choice(19998, 60, replace=False):  # markers at random places
+        noise[at:at + 2] = MARKER
+    assert frame_taxels(bytes(noise)) is None

@@ -26,10 +26,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                               "(frames over the host link)")
         src.add_argument("--port", metavar="PORT",
                          help="a TF-Gripper over the host link (or `tfg sim gripper`'s pty)")
-        p.add_argument("--rows", type=cli_args.number(1, 64, integer=True), default=16,
-                       help="FlexiTac rows (default 16)")
-        p.add_argument("--cols", type=cli_args.number(2, 128, integer=True), default=32,
-                       help="FlexiTac columns, split into two pads (default 32)")
+        p.add_argument("--rows", type=cli_args.number(1, 64, integer=True), default=None,
+                       help="FlexiTac rows (default: read off the stream's frame length)")
+        p.add_argument("--cols", type=cli_args.number(2, 128, integer=True), default=None,
+                       help="FlexiTac columns, split into two pads (default 32, or read off "
+                            "the stream when --rows is given)")
         p.add_argument("--seconds", type=cli_args.SECONDS, default=1.0,
                        help="how long to run, s (default 1)")
         if name == "view":

@@ -10,9 +10,13 @@ lost bytes, or garbage that happens to contain ``AA 55``, is dropped and counted
 
 from __future__ import annotations
 
+from collections import Counter
+
 import numpy as np
 
 MARKER = b"\xaa\x55"
+#: Markers in a row, evenly spaced, that settle a stream's frame length (count).
+SPACING_REPEATS = 4
 
 
 class FlexiTacReader:
@@ -80,3 +84,22 @@ def to_pads(frame: np.ndarray, pads: int = 2) -> np.ndarray:
     if cols % pads:
         raise ValueError(f"{cols} columns do not split into {pads} pads")
     return np.stack(np.split(np.asarray(frame), pads, axis=1))
+
+
+def frame_taxels(data: bytes) -> int | None:
+    """Taxels per frame of a FlexiTac byte stream (rows * cols): the marker spacing that
+    repeats SPACING_REPEATS times in a row, less the marker; None while data shows none.
+
+    Marker bytes inside a frame's data give other spacings, which do not repeat."""
+    starts, at = [], data.find(MARKER)
+    while at >= 0:
+        starts.append(at)
+        at = data.find(MARKER, at + len(MARKER))
+    present = set(starts)
+    gaps = Counter(b - a for a, b in zip(starts, starts[1:], strict=False))
+    for gap, _ in gaps.most_common():
+        if gap <= len(MARKER):
+            continue
+        if any(all(p + k * gap in present for k in range(1, SPACING_REPEATS)) for p in starts):
+            return gap - len(MARKER)
+    return None

@@ -6,11 +6,11 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 
-import numpy as np
-
 from tfg._sim import require_hil_sim
-from tfg.tactile.flexitac import FlexiTacReader, to_pads
-from tfg.tactile.stream import TactileFrame, TactileStream, host_features, load_recording
+from tfg.tactile.flexitac_board import FlexiTacDevice
+from tfg.tactile.stream import TactileFrame, TactileStream, load_recording
+
+__all__ = ["FlexiTacDevice", "LinkDevice", "ReplaySource", "SimDevice"]
 
 
 class SimDevice:
@@ -60,49 +60,6 @@ class SimDevice:
             yield TactileFrame(last_seq, t_us, raw, self.ls.processed().copy(),
                                feats.pop(last_seq, None))
             feats = {k: v for k, v in feats.items() if k > last_seq}
-
-
-class FlexiTacDevice:
-    """A FlexiTac board (``AA 55`` frames at 2 Mbit/s). One board's rows x cols frame is
-    split into two pads along the columns. Bytes are ADC >> 2: counts = byte * 4 (10-bit).
-    The baseline is the median of the first 30 frames, then frozen."""
-
-    def __init__(self, port: str, rows: int = 16, cols: int = 32, baud: int = 2_000_000,
-                 pads: int = 2) -> None:
-        import serial  # pyserial
-
-        self.reader = FlexiTacReader(rows, cols)
-        self.rows, self.cols, self.pads = rows, cols // pads, pads
-        from tfg.serial_port import open_exclusive
-
-        try:
-            self.ser = open_exclusive(port, baud, timeout_s=0.05)  # PortInUse: one line
-        except serial.SerialException as exc:
-            raise OSError(f"cannot open {port}: {exc}") from exc
-        self.name = f"FlexiTac on {port}"
-        self._base: list[np.ndarray] = []
-        self._baseline: np.ndarray | None = None
-        self._seq = 0
-
-    def frames(self, seconds: float, stream: TactileStream | None = None
-               ) -> Iterator[TactileFrame]:
-        import time
-
-        end = time.monotonic() + seconds
-        while time.monotonic() < end:
-            for f in self.reader.feed(self.ser.read(4096)):
-                counts = to_pads(f.astype(np.uint16) * 4, self.pads)
-                if self._baseline is None:
-                    self._base.append(counts)
-                    if len(self._base) == 30:
-                        self._baseline = np.median(np.stack(self._base), axis=0)
-                    continue
-                proc = np.clip(counts.astype(float) - self._baseline, -32768, 32767)
-                self._seq += 1
-                yield TactileFrame(self._seq, int(time.monotonic() * 1e6), counts,
-                                   proc.astype(np.int16), host_features(proc))
-        if stream is not None:
-            stream.malformed += self.reader.malformed
 
 
 class ReplaySource:
