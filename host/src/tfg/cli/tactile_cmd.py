@@ -7,6 +7,9 @@ import argparse
 
 from tfg.cli import args as cli_args
 
+#: Default run over the host link (s): the grasp it starts reaches contact and settles.
+LINK_SECONDS = 2.5
+
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
     tac = sub.add_parser("tactile", help="tactile pads: live view, snapshot, record",
@@ -31,11 +34,15 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         p.add_argument("--cols", type=cli_args.number(2, 128, integer=True), default=None,
                        help="FlexiTac columns, split into two pads (default 32, or read off "
                             "the stream when --rows is given)")
-        p.add_argument("--seconds", type=cli_args.SECONDS, default=1.0,
-                       help="how long to run, s (default 1)")
+        p.add_argument("--seconds", type=cli_args.SECONDS, default=None,
+                       help="how long to run, s (default 1; with --gripper or --port "
+                            f"{LINK_SECONDS:g}: its grasp touches the tomato after ~1.2 s)")
         if name == "view":
             p.add_argument("--snapshot", metavar="PNG",
                            help="write the last frame to PNG instead of a window (headless)")
+            p.add_argument("--text", action="store_true",
+                           help="draw the heatmap in this terminal (the default without a "
+                                "display); piped: the last frame as plain text")
             p.add_argument("--vmax", type=cli_args.number(0.0, 4095.0, "counts", above_lo=True),
                            default=1500.0,
                            help="top of the colour scale, counts (fixed, default 1500)")
@@ -57,12 +64,19 @@ def _source(args: argparse.Namespace):
     return sources.SimDevice()
 
 
+def _seconds(args: argparse.Namespace) -> float:
+    if args.seconds is not None:
+        return args.seconds
+    return LINK_SECONDS if args.gripper or args.port else 1.0
+
+
 def _run_view(args: argparse.Namespace) -> int:
-    from tfg.tactile import view
+    from tfg.tactile import term_view, view
     from tfg.tactile.stream import TactileStream
 
     src = _source(args)
     stream = TactileStream(src.pads, src.rows, src.cols, src.name)
+    args.seconds = _seconds(args)
     frames = src.frames(args.seconds, stream)
     if args.snapshot:
         last = None
@@ -74,7 +88,10 @@ def _run_view(args: argparse.Namespace) -> int:
         kinds = ", ".join(sorted({e[2] for e in stream.events})) or "none"
         print(f"{path}: frame {last.seq} at {last.t_us / 1e6:.3f} s; events: {kinds}")
         return 0
-    n = view.live(frames, args.vmax)
+    if args.text or not view.has_display():
+        n = term_view.show(frames, args.vmax)
+    else:
+        n = view.live(frames, args.vmax)
     print(f"shown {n} frames from {src.name}")
     return 0
 
@@ -84,7 +101,7 @@ def _run_record(args: argparse.Namespace) -> int:
 
     src = _source(args)
     stream = TactileStream(src.pads, src.rows, src.cols, src.name)
-    for f in src.frames(args.seconds, stream):
+    for f in src.frames(_seconds(args), stream):
         stream.add(f)
     path = stream.save(args.out)
     print(f"{path}: {len(stream.frames)} frames, {len(stream.events)} events, "

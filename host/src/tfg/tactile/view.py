@@ -17,7 +17,7 @@ from tfg.tactile.stream import TactileFrame
 def _figure(pads: int):
     import matplotlib
 
-    if matplotlib.get_backend().lower() != "agg" and not _has_display():
+    if matplotlib.get_backend().lower() != "agg" and not has_display():
         matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -25,7 +25,8 @@ def _figure(pads: int):
     return fig, list(axes[0])
 
 
-def _has_display() -> bool:
+def has_display() -> bool:
+    """Whether a window can be opened (an X11 or Wayland display is set)."""
     import os
 
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
@@ -85,8 +86,8 @@ def live(frames, vmax: float = 1500.0) -> int:
     """Show frames as they come in a window; returns how many were shown."""
     import matplotlib.pyplot as plt
 
-    if not _has_display():
-        raise RuntimeError("no display for a live view: use --snapshot out.png")
+    if not has_display():
+        raise RuntimeError("no display for a live view: use --text or --snapshot out.png")
     plt.ion()
     fig, axes, ims, shown = None, [], [], 0
     for frame in frames:
