@@ -33,3 +33,28 @@ def test_a_terminal_gets_a_bar(monkeypatch):
     assert list(progress.steps(range(5), 5, "modes")) == list(range(5))
     shown = err.getvalue()
     assert "modes:" in shown and "/5 [" in shown and "|" in shown  # tqdm's bar, with an ETA
+
+
+def test_a_meter_counts_in_any_steps_and_says_each_tenth_once(monkeypatch):
+    err = io.StringIO()
+    monkeypatch.setattr("sys.stderr", err)
+    meter = progress.Meter(200, "samples", unit="sample")
+    for done in (15, 15, 45, 200, 200):  # a trial's samples at a time; repeats change nothing
+        meter.to(done)
+    assert err.getvalue().splitlines() == ["tfg: samples: 45/200", "tfg: samples: 200/200"]
+
+
+def test_a_meter_takes_its_bar_off_the_terminal_when_done(monkeypatch):
+    class Tty(io.StringIO):
+        def isatty(self):
+            return True
+
+    err = Tty()
+    monkeypatch.setattr("sys.stderr", err)
+    meter = progress.Meter(10, "data", unit="sample")
+    meter.to(4)
+    assert "data:" in err.getvalue() and "/10 [" in err.getvalue()
+    shown = len(err.getvalue())
+    meter.to(10)  # closed here: what the job prints next starts on a clean line
+    cleared = err.getvalue()[shown:]
+    assert cleared.endswith("\r")  # the bar line blanked out
