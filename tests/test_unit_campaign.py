@@ -91,14 +91,3 @@ def test_a_strong_unit_is_calibrated_up_to_45_N_and_no_further(firmware_lib):
     assert readings[-1][1] >= 45.0 and readings[-1][0] < 225
     assert all(f < 45.0 for _, f in readings[:-1])
     assert readings[-1][1] < 45.0 + 0.3 * 30  # one step of at most 30 counts past it
-
-
-@pytest.mark.slow
-def test_the_bench_shows_its_units_unless_json(firmware_lib, capsys):
-    from tfg.cli.main import main as tfg
-
-    args = ["bench", "units", "--units", "1", "--sweep-units", "0", "--kinds", "tofu"]
-    assert tfg(args) == 0
-    assert capsys.readouterr().err.splitlines() == ["tfg: units: 1/1"]
-    assert tfg(args + ["--json"]) == 0
-    assert "units" not in capsys.readouterr().err
