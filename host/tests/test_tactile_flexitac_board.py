@@ -99,3 +99,24 @@ def test_an_unpressed_board_gives_no_warning(board12, tmp_path, capsys):
     rc = tfg(["tactile", "record", "--flexitac", board12.path, "--seconds", "0.4",
               "--out", str(tmp_path / "rec.npz")])
     assert rc == 0 and "pressed" not in capsys.readouterr().err
+
+
+def test_rows_given_alone_take_their_columns_from_the_stream(board12, tmp_path, capsys):
+    out = tmp_path / "rec.npz"
+    rc = tfg(["tactile", "record", "--flexitac", board12.path, "--rows", "12", "--seconds",
+              "0.4", "--out", str(out)])
+    assert rc == 0, capsys.readouterr().err
+    assert (load_recording(out).rows, load_recording(out).cols) == (12, 16)
+
+
+def test_a_silent_port_says_no_frames_came(tmp_path, capsys):
+    master, slave = os.openpty()
+    tty.setraw(slave)
+    try:
+        rc = tfg(["tactile", "record", "--flexitac", os.ttyname(slave), "--seconds", "0.2",
+                  "--out", str(tmp_path / "rec.npz")])
+    finally:
+        os.close(master)
+        os.close(slave)
+    err = capsys.readouterr().err
+    assert rc == 2 and "no FlexiTac frames" in err and "(0 bytes" in err
