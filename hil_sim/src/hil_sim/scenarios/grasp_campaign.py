@@ -283,9 +283,11 @@ def main(argv: list[str] | None = None) -> int:
         print(line)
     print(f"({time.time() - t_wall:.0f} s wall, {args.jobs} processes)")
     if args.json:
-        with open(args.json, "w", encoding="utf-8") as fh:
-            json.dump({"calib": args.calib, "trials": [asdict(t) for t in trials],
-                       "chip_3N": [asdict(t) for t in chip or []]}, fh, indent=1)
+        from tfg.fileio import write_atomic
+
+        doc = {"calib": args.calib, "trials": [asdict(t) for t in trials],
+               "chip_3N": [asdict(t) for t in chip or []]}
+        write_atomic(args.json, json.dumps(doc, indent=1))
     return 0
 
 
