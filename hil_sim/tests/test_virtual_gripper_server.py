@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import io
+import os
 
 import pytest
 
@@ -67,8 +68,47 @@ def test_a_silent_host_gets_the_simulation_in_batches_not_millisecond_slices(mon
 
     monkeypatch.setattr(vg, "build_rig", counting_rig)
     monkeypatch.setattr(vg, "IDLE_AFTER_NS", 100_000_000)
+    client: list[int] = []  # a program holding the pty, silent
     assert serve_virtual_gripper("tomato", 0, realtime=True, out=io.StringIO(),
-                                 max_seconds=0.6) == 0
+                                 max_seconds=0.6, on_ready=lambda p: client.append(
+                                     os.open(p, os.O_RDWR | os.O_NOCTTY))) == 0
+    os.close(client[0])
     slices = [dt for dt in calls if dt > 0]
     assert max(slices[:20]) <= vg.STEP_NS  # busy at first: never more than a step per call
     assert max(slices) >= 10 * vg.STEP_NS  # idle: batches of many steps
+
+
+def test_with_no_program_on_the_pty_the_simulated_clock_stands_still(monkeypatch):
+    """Nobody has the pty open: nothing is simulated (no CPU spent); once a program opens
+    it the clock goes on from where it stood."""
+    import threading
+    import time
+
+    from hil_sim import virtual_gripper as vg
+
+    rigs = []
+    real_build = vg.build_rig
+    monkeypatch.setattr(vg, "build_rig", lambda *a, **k: rigs.append(real_build(*a, **k))
+                        or rigs[-1])
+    seen: dict[str, int] = {}
+
+    def visitor(path: str) -> None:  # the server runs in this thread: its signals
+        seen["ready"] = rigs[0].now_ns
+        time.sleep(0.5)
+        seen["unobserved"] = rigs[0].now_ns
+        fd = os.open(path, os.O_RDWR | os.O_NOCTTY)
+        time.sleep(0.4)
+        seen["observed"] = rigs[0].now_ns
+        os.close(fd)
+
+    threads: list[threading.Thread] = []
+
+    def on_ready(path: str) -> None:
+        threads.append(threading.Thread(target=visitor, args=(path,)))
+        threads[0].start()
+
+    assert serve_virtual_gripper("tomato", 0, out=io.StringIO(), max_seconds=1.2,
+                                 on_ready=on_ready) == 0
+    threads[0].join()
+    assert seen["unobserved"] - seen["ready"] <= vg.STEP_NS  # 0.5 s wall: at most a step
+    assert seen["observed"] - seen["unobserved"] >= 100_000_000  # with a client it runs

@@ -84,6 +84,10 @@ def serve_virtual_gripper(obj: str | None = "tomato", seed: int = 0, realtime: b
     port.reset(attached=True)  # a pty is always "plugged in"
     master, slave = os.openpty()
     tty.setraw(slave)
+    path = os.ttyname(slave)
+    # Our own end closed: the master then reads as hung up while no program has the pty
+    # open, and the simulation pauses meanwhile (see _loop).
+    os.close(slave)
     # Never block on a full pty: with no client reading, telemetry is simply dropped.
     os.set_blocking(master, False)
     stop = {"flag": False}
@@ -93,18 +97,16 @@ def serve_virtual_gripper(obj: str | None = "tomato", seed: int = 0, realtime: b
 
     old = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
-        path = os.ttyname(slave)
         print(path, file=out, flush=True)
         if cell is not None:
             print(cell.path, file=out, flush=True)
         if on_ready is not None:
             on_ready(path)
-        _loop(rig, port, master, realtime, stop, max_seconds)
+        _loop(rig, port, master, realtime, stop, max_seconds, pause_unobserved=True)
     finally:
         for sig, handler in old.items():
             signal.signal(sig, handler)
         os.close(master)
-        os.close(slave)
         if cell is not None:
             cell.close()
     return 0
@@ -188,8 +190,18 @@ def _restart(port: LinkPort) -> None:
     port.reset(attached=True)
 
 
+def _has_client(master: int) -> bool:
+    """Whether some program has the pty open (the master reads as hung up otherwise)."""
+    poller = select.poll()
+    poller.register(master, select.POLLIN)
+    return not any(ev & select.POLLHUP for _, ev in poller.poll(0))
+
+
 def _loop(rig, port: LinkPort, master: int, realtime: bool, stop: dict,
-          max_seconds: float | None) -> None:
+          max_seconds: float | None, pause_unobserved: bool = False) -> None:
+    """Run the simulation against the pty until stop or max_seconds. pause_unobserved:
+    while no program has the pty open the simulated clock stops (nothing runs, no CPU),
+    and it goes on from where it stopped when one opens it."""
     wall0 = time.monotonic_ns()
     sim0 = rig.now_ns
     deadline = None if max_seconds is None else wall0 + int(max_seconds * 1e9)
@@ -199,6 +211,11 @@ def _loop(rig, port: LinkPort, master: int, realtime: bool, stop: dict,
         wall = time.monotonic_ns()
         if deadline is not None and wall >= deadline:
             break
+        if pause_unobserved and not _has_client(master):
+            time.sleep(IDLE_TICK_S)
+            wall0 += time.monotonic_ns() - wall  # the clock stood still meanwhile
+            last_host_ns = time.monotonic_ns()
+            continue
         target = sim0 + (wall - wall0) if realtime else rig.now_ns + STEP_NS
         if target - rig.now_ns > MAX_LAG_NS:
             sim0 += target - rig.now_ns - MAX_LAG_NS
