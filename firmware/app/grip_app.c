@@ -17,7 +17,9 @@ typedef struct {
     uint16_t calib_err;
     force_ctrl_t ctrl;
     grasp_sm_t sm;
-    pos_ctrl_t pos;     // position mode (end of this file)
+    pos_ctrl_t pos;         // position mode (end of this file)
+    teleop_leader_t leader; // leader mode (end of this file)
+    teleop_out_t lead_out;
     uint8_t mode;       // grip_mode_t
     bool pos_host_lost; // the move was stopped for a silent host
     force_thermal_t th[FORCE_N_FINGERS];
@@ -37,6 +39,8 @@ static grip_app_t grip_g;
 
 static void grip_pos_tick(uint32_t now_us, uint32_t dt_us, const force_ctrl_fb_t *cfb,
                           const force_ctrl_out_t *obs, force_ctrl_cmd_t *cmd);
+static void grip_leader_tick(uint32_t dt_us, const force_ctrl_fb_t *cfb,
+                             const force_ctrl_out_t *obs, force_ctrl_cmd_t *cmd);
 
 grip_app_cfg_t grip_app_default_cfg(void)
 {
@@ -95,6 +99,8 @@ void grip_app_init(uint32_t now_us, uint32_t bus_period_us)
     force_ctrl_init(&g->ctrl, &g->cfg.ctrl, &g->cal);
     pos_ctrl_cfg_t pos_cfg = pos_ctrl_default_cfg();
     pos_ctrl_init(&g->pos, &pos_cfg, &g->cal);
+    teleop_cfg_t lead_cfg = teleop_default_cfg();
+    teleop_init(&g->leader, &lead_cfg, &g->cal);
     grasp_init(&g->sm, &g->cfg.grasp, now_us);
     grip_thermal_init(&g->cfg.thermal);
     g->last_tick_us = now_us;
@@ -183,6 +189,7 @@ static void grip_tick(uint32_t now_us)
     force_ctrl_cmd_t cmd;
     grasp_step(&g->sm, &in, &cmd);
     grip_pos_tick(now_us, dt_us, &cfb, &obs, &cmd);
+    grip_leader_tick(dt_us, &cfb, &obs, &cmd);
     force_ctrl_step(&g->ctrl, &cmd, &cfb, dt_us, &g->out);
     bus_app_set_goal_pwm(g->out.pwm);
     g->ticks++;
@@ -454,6 +461,13 @@ void grip_app_status(grip_status_t *out)
         out->sensor_C[i] = g->last_fb[i].present_temp_C;
     }
     out->events_dropped = sm->ev_dropped;
+    if (g->mode == GRIP_MODE_TELEOP_LEADER) {
+        out->op_force_mN = g->lead_out.op_force_mN;
+        out->op_band_mN = g->lead_out.band_mN;
+        out->op_quality = g->lead_out.op_quality;
+        // The state telemetry's force estimate: on a leader, the operator's squeeze.
+        out->force_est_mN = g->lead_out.op_force_mN;
+    }
 }
 
 bool grip_app_pop_event(grasp_event_t *out)
@@ -504,7 +518,7 @@ tfg_err_t grip_app_set_mode(uint32_t now_us, uint8_t mode)
 {
     grip_app_t *g = &grip_g;
     (void)now_us;
-    if (mode != GRIP_MODE_FORCE && mode != GRIP_MODE_POSITION) {
+    if (mode != GRIP_MODE_FORCE && mode != GRIP_MODE_POSITION && mode != GRIP_MODE_TELEOP_LEADER) {
         return TFG_ERR_GRASP_ARG;
     }
     if (g->sm.state != GRASP_IDLE) {
@@ -512,6 +526,8 @@ tfg_err_t grip_app_set_mode(uint32_t now_us, uint8_t mode)
     }
     if (mode != g->mode) {
         pos_ctrl_halt(&g->pos);
+        teleop_reset(&g->leader);
+        g->lead_out = (teleop_out_t){0};
         g->mode = mode;
     }
     return TFG_OK;
@@ -549,4 +565,50 @@ void grip_app_pos_status(grip_pos_status_t *out)
         .target_um = g->pos.target_um,
         .ceiling_mN = g->pos.ceiling_mN,
     };
+}
+
+// Leader mode. The grasp state machine stays IDLE (it still watches faults; a grasp is
+// refused in this mode); each tick the spring law's PWM goes to the force controller as a
+// RAW drive, so its soft jaw limits and its 45 N hard PWM clamp still come last. The spring
+// is the device's own haptics, at most TELEOP_PUSH_LIMIT_mN, so it goes on while the host
+// is silent; a fault (state machine out of IDLE) drives nothing.
+static void grip_leader_tick(uint32_t dt_us, const force_ctrl_fb_t *cfb,
+                             const force_ctrl_out_t *obs, force_ctrl_cmd_t *cmd)
+{
+    grip_app_t *g = &grip_g;
+    if (g->mode != GRIP_MODE_TELEOP_LEADER) {
+        return;
+    }
+    teleop_in_t in = {0};
+    bool idle = g->sm.state == GRASP_IDLE;
+    for (unsigned i = 0u; i < FORCE_N_FINGERS; i++) {
+        in.valid[i] = idle && cfb->valid[i];
+        in.travel_um[i] = obs->travel_um[i];
+        in.speed_um_s[i] = obs->speed_um_s[i];
+        in.present_pwm[i] = cfb->present_pwm[i];
+        // The cooler of model and sensor: least PWM per newton, so the push errs low.
+        int16_t t = cfb->winding_dC[i] < cfb->sensor_dC[i] ? cfb->winding_dC[i] : cfb->sensor_dC[i];
+        in.scale_q16[i] = force_ctrl_drive_scale_q16(&g->ctrl, t, cfb->supply_dV[i]);
+    }
+    teleop_step(&g->leader, &in, dt_us, &g->lead_out);
+    if (!idle) {
+        return;
+    }
+    cmd->mode = FORCE_CTRL_RAW;
+    for (unsigned i = 0u; i < FORCE_N_FINGERS; i++) {
+        cmd->raw_pwm[i] = g->lead_out.pwm[i];
+    }
+}
+
+tfg_err_t grip_app_set_leader_spring(const teleop_spring_t *spring)
+{
+    if (spring == NULL) {
+        return TFG_ERR_GRASP_ARG;
+    }
+    return teleop_set_spring(&grip_g.leader, spring) ? TFG_OK : TFG_ERR_LIMIT_FORCE;
+}
+
+void grip_app_leader_spring(teleop_spring_t *out)
+{
+    *out = grip_g.leader.spring;
 }

@@ -16,6 +16,7 @@
 #include "force/force_thermal.h"
 #include "force/pos_ctrl.h"
 #include "grasp/grasp_sm.h"
+#include "teleop/teleop_leader.h"
 #include "tfg_err.h"
 
 /// Where the active calibration came from.
@@ -70,6 +71,10 @@ typedef struct {
     uint8_t sensor_C[FORCE_N_FINGERS];         ///< Present Temperature (degC)
     uint16_t reserved;                         ///< zero
     uint32_t events_dropped;                   ///< events lost to a full queue (count)
+    int32_t op_force_mN;    ///< TELEOP_LEADER: operator's squeeze on the rings, estimate (mN)
+    int32_t op_band_mN;     ///< TELEOP_LEADER: at rest the squeeze is within +- this (mN)
+    uint8_t op_quality;     ///< TELEOP_LEADER: teleop_quality_t of op_force_mN
+    uint8_t reserved_op[3]; ///< zero
 } grip_status_t;
 
 /// Defaults for the reference build.
@@ -140,6 +145,8 @@ bool grip_app_pop_event(grasp_event_t *out);
 typedef enum {
     GRIP_MODE_FORCE = 0,    ///< grasp force control (grasp / release / set_force)
     GRIP_MODE_POSITION = 1, ///< width control (grip_app_move_to), force limited by a ceiling
+    GRIP_MODE_TELEOP_LEADER =
+        2, ///< finger-ring leader: the rings render a spring (teleop_leader.h)
 } grip_mode_t;
 
 /// Position-mode snapshot.
@@ -153,6 +160,13 @@ typedef struct {
 /// Switch mode (grip_mode_t): only while IDLE (TFG_ERR_GRASP_STATE otherwise); leaving
 /// POSITION ends the move (no drive). TFG_ERR_GRASP_ARG for a mode this build lacks.
 tfg_err_t grip_app_set_mode(uint32_t now_us, uint8_t mode);
+
+/// Leader mode: take a spring (teleop_leader.h); applied at once in any mode. Clamped to what
+/// the firmware allows (push at most TELEOP_PUSH_LIMIT_mN): TFG_ERR_LIMIT_FORCE if anything was.
+tfg_err_t grip_app_set_leader_spring(const teleop_spring_t *spring);
+
+/// Copy the leader spring in force.
+void grip_app_leader_spring(teleop_spring_t *out);
 
 /// Present mode (grip_mode_t).
 uint8_t grip_app_mode(void);

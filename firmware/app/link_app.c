@@ -31,6 +31,10 @@ LINK_APP_SAME(FAULT)
 LINK_APP_SAME(CALIBRATING)
 _Static_assert((int)LINK_GRASP_STATE_COUNT == (int)GRASP_CALIBRATING + 1,
                "the schema has extra grasp states");
+_Static_assert((int)GRIP_MODE_FORCE == (int)LINK_MODE_FORCE &&
+                   (int)GRIP_MODE_POSITION == (int)LINK_MODE_POSITION &&
+                   (int)GRIP_MODE_TELEOP_LEADER == (int)LINK_MODE_TELEOP_LEADER,
+               "grip modes are the link's mode values");
 _Static_assert(LINK_CALIB_DRIVE_PWM_COUNT == FORCE_N_FINGERS, "one calib_drive PWM per finger");
 _Static_assert(LINK_THERMAL_MODE_MODEL == (int)FORCE_THERMAL_MODEL &&
                    LINK_THERMAL_MODE_SENSOR == (int)FORCE_THERMAL_SENSOR &&
@@ -241,8 +245,8 @@ static tfg_err_t op_calib_put(uint32_t now_us, const uint8_t *rec, uint16_t n, u
 // is the grip's and turns adaptation off. The server has checked the grip is IDLE.
 static tfg_err_t op_set_mode(uint32_t now_us, uint8_t mode)
 {
-    if (mode == LINK_MODE_TELEOP_LEADER || mode == LINK_MODE_TELEOP_FOLLOWER) {
-        return TFG_ERR_LINK_UNSUPPORTED; // reserved: the finger-ring teleoperation is not built yet
+    if (mode == LINK_MODE_TELEOP_FOLLOWER) {
+        return TFG_ERR_LINK_UNSUPPORTED; // reserved: following a leader is not built yet
     }
     if (mode != LINK_MODE_ADAPTIVE) {
         tfg_err_t rc = grip_app_set_mode(now_us, mode);

@@ -108,7 +108,7 @@ bool link_grasp_state_valid(uint32_t v);
 typedef enum {
     LINK_MODE_FORCE = 0, ///< grasp force control (open/grasp/set_force)
     LINK_MODE_POSITION = 1, ///< width control (move_to), force limited by the ceiling
-    LINK_MODE_TELEOP_LEADER = 2, ///< this unit is the finger-ring leader: reports width, applies feedback force (reserved: refused as LINK_UNSUPPORTED until teleoperation is built)
+    LINK_MODE_TELEOP_LEADER = 2, ///< this unit is the finger-ring leader: each ring renders a virtual spring the operator squeezes (pushing at most 10 N), and est_force_mN reports the operator's squeeze estimated from PWM, speed and the calibration; width and speeds as in any mode. Force feedback from a follower is not built yet
     LINK_MODE_TELEOP_FOLLOWER = 3, ///< this unit follows a leader's width over the link (reserved: refused as LINK_UNSUPPORTED until teleoperation is built)
     LINK_MODE_ADAPTIVE = 4, ///< force control as FORCE, and while holding the on-board force network (RETAF) sets the target from tactile + visual_tokens; refused (NN_* / LINK_UNSUPPORTED) without a working network
 } link_mode_t;
@@ -531,7 +531,7 @@ typedef struct {
     uint8_t mode; ///< control mode (link_mode_t)
     uint32_t fault_flags; ///< latched faults (LINK_FAULT_* bits)
     int32_t target_force_mN; ///< force the controller aims for (mN)
-    int32_t est_force_mN; ///< estimated grip force (mN)
+    int32_t est_force_mN; ///< estimated grip force; in TELEOP_LEADER the operator's squeeze on the rings (mN)
     int32_t ceiling_mN; ///< force ceiling in effect (mN)
     int32_t width_um; ///< opening between the fingers (um)
     int32_t finger_vel_um_s[LINK_STATE_FINGER_VEL_UM_S_COUNT]; ///< finger velocities, closing positive (um/s)

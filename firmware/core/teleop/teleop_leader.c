@@ -44,7 +44,7 @@ teleop_cfg_t teleop_default_cfg(void)
         // the ring being pushed about.
         .accel_max_um_s2 = 300000,
         .speed_per_count_um_s = 61, // datasheet: 61 rev/min at 885 counts, 53.4 mm per turn
-        .bemf_permille = 1000,
+        .bemf_permille = 900,
         .bemf_max_um_s = 60000, // the free ring's speed at full drive: never more to make up
         .fric_permille = 1000,
         .dither = true,

@@ -129,3 +129,22 @@ int32_t tfg_fw_grip_calib_erase(void)
 {
     return grip_app_calib_erase();
 }
+
+int32_t tfg_fw_grip_set_mode(uint8_t mode)
+{
+    return grip_app_set_mode(hal_time_us(), mode);
+}
+
+int32_t tfg_fw_grip_set_leader_spring(int32_t stiffness_mN_per_mm, int32_t preload_mN,
+                                      int32_t rest_width_um, int32_t damping_mN_per_mm_s,
+                                      int32_t push_max_mN)
+{
+    teleop_spring_t s = {
+        .stiffness_mN_per_mm = stiffness_mN_per_mm,
+        .preload_mN = preload_mN,
+        .rest_width_um = rest_width_um,
+        .damping_mN_per_mm_s = damping_mN_per_mm_s,
+        .push_max_mN = push_max_mN,
+    };
+    return grip_app_set_leader_spring(&s);
+}

@@ -13,7 +13,7 @@
 
 #include "grip_app.h"
 
-#define TFG_FW_GRIP_ABI_VERSION 1u ///< version of this C ABI (integer)
+#define TFG_FW_GRIP_ABI_VERSION 2u ///< version of this C ABI (integer)
 #define TFG_FW_NVM_BYTES 1024u     ///< size of the host port's storage area (bytes)
 
 /// Structures whose size tfg_fw_grip_sizeof reports.
@@ -69,6 +69,15 @@ int32_t tfg_fw_grip_set_cfg(const grip_app_cfg_t *cfg);
 
 /// Thermal compensation mode: 0 none, 1 sensor, 2 model.
 int32_t tfg_fw_grip_set_thermal_mode(uint8_t mode);
+
+/// Switch mode (grip_mode_t: 0 force, 1 position, 2 teleop leader); only while IDLE.
+int32_t tfg_fw_grip_set_mode(uint8_t mode);
+
+/// Leader spring: stiffness (mN/mm), preload (mN), rest width (um), damping (mN per mm/s),
+/// most push (mN); clamped by the firmware (TFG_ERR_LIMIT_FORCE if anything was).
+int32_t tfg_fw_grip_set_leader_spring(int32_t stiffness_mN_per_mm, int32_t preload_mN,
+                                      int32_t rest_width_um, int32_t damping_mN_per_mm_s,
+                                      int32_t push_max_mN);
 
 /// Check, store and activate an encoded calibration record of n bytes.
 int32_t tfg_fw_grip_calib_put(const uint8_t *rec, uint32_t n);

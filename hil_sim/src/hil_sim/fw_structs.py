@@ -155,6 +155,10 @@ class GripStatus(ctypes.Structure):
         ('sensor_C', ctypes.c_uint8 * 2),
         ('reserved', ctypes.c_uint16),
         ('events_dropped', ctypes.c_uint32),
+        ('op_force_mN', ctypes.c_int32),
+        ('op_band_mN', ctypes.c_int32),
+        ('op_quality', ctypes.c_uint8),
+        ('reserved_op', ctypes.c_uint8 * 3),
     ]
 
 

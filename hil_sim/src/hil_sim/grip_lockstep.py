@@ -21,7 +21,7 @@ from hil_sim.lockstep import Firmware, FirmwareNotBuilt
 from tfg.link.calib_table import CALIB_RECORD_BYTES
 from tfg.link.messages import Err, GraspState
 
-GRIP_ABI_VERSION = 1
+GRIP_ABI_VERSION = 2
 N_FINGERS = 2
 HARD_CEILING_mN = 45_000
 FORCE_MIN_mN = 450
@@ -95,6 +95,8 @@ def _bind(lib: ctypes.CDLL) -> None:
         "tfg_fw_grip_get_cfg": (None, [ctypes.POINTER(GripAppCfg)]),
         "tfg_fw_grip_set_cfg": (_i32, [ctypes.POINTER(GripAppCfg)]),
         "tfg_fw_grip_set_thermal_mode": (_i32, [_u8]),
+        "tfg_fw_grip_set_mode": (_i32, [_u8]),
+        "tfg_fw_grip_set_leader_spring": (_i32, [_i32, _i32, _i32, _i32, _i32]),
         "tfg_fw_grip_calib_put": (_i32, [u8p, _u32]),
         "tfg_fw_grip_calib_get": (_u32, [u8p, _u32]),
         "tfg_fw_grip_calib_default": (_u32, [u8p, _u32]),
@@ -190,6 +192,17 @@ class GripFirmware(Firmware):
     def set_thermal_mode(self, mode: str | int) -> int:
         value = THERMAL_MODES[mode] if isinstance(mode, str) else mode
         return self._lib.tfg_fw_grip_set_thermal_mode(value)
+
+    def set_mode(self, mode: int) -> int:
+        """Switch the grip mode (0 force, 1 position, 2 teleop leader); only while IDLE."""
+        return self._lib.tfg_fw_grip_set_mode(mode)
+
+    def set_leader_spring(self, stiffness_mN_per_mm: int, preload_mN: int, rest_width_um: int,
+                          damping_mN_per_mm_s: int = 0, push_max_mN: int = 10_000) -> int:
+        """The leader's spring; the firmware clamps it (LIMIT_FORCE when it had to)."""
+        return self._lib.tfg_fw_grip_set_leader_spring(stiffness_mN_per_mm, preload_mN,
+                                                       rest_width_um, damping_mN_per_mm_s,
+                                                       push_max_mN)
 
     # -- calibration and storage -------------------------------------------------------------
     def calib_put(self, record: bytes) -> int:

@@ -120,14 +120,42 @@ def test_back_to_force_mode_ends_the_move(rig):
     g.grasp(2.0)  # force commands work again
 
 
-@pytest.mark.parametrize("mode", ["teleop_leader", "teleop_follower"])
-def test_teleop_modes_are_refused_as_not_offered_and_the_mode_is_kept(rig, mode):
+def test_teleop_follower_is_refused_as_not_offered_and_the_mode_is_kept(rig):
     g = _gripper(rig)
     with pytest.raises(CommandRefused) as exc:
-        g.set_mode(mode)
+        g.set_mode("teleop_follower")
     assert exc.value.err == Err.LINK_UNSUPPORTED
     g.set_mode("position")  # the refusal changed nothing: other modes still switch
     g.set_mode("force")
+
+
+def test_teleop_leader_springs_the_open_rings_to_the_rest_width():
+    # The default leader spring rests 10 mm inside the open width: opened past rest, it
+    # pulls the rings in until friction holds them (the reference build's 0.45 N of friction
+    # on a 0.2 N/mm spring is 2.3 mm per ring at most), then leaves them; grasps are refused
+    # in this mode.
+    from hil_sim.lockstep import FirmwareNotBuilt
+    from hil_sim.plant.params import GripperParams
+    from hil_sim.scenarios.grip_rig import GripRig
+
+    try:
+        rig = GripRig(params=GripperParams().servo_params())
+    except FirmwareNotBuilt as exc:
+        pytest.fail(str(exc))
+    g = _gripper(rig)
+    open_mm = g.state().width_mm
+    g.set_mode("teleop_leader")
+    g.wait(2.0)
+    st = g.state()
+    assert st.mode == "TELEOP_LEADER"
+    assert abs(st.width_mm - (open_mm - 10.0)) < 4.6
+    assert abs(rig.true_width_um() / 1000 - st.width_mm) < 0.2
+    with pytest.raises(CommandRefused) as exc:
+        g.grasp(2.0)
+    assert exc.value.err == Err.GRASP_MODE
+    g.set_mode("force")
+    g.wait(0.5)
+    assert g.state().goal_pwm == (0, 0)
 
 
 def test_unknown_mode_name_is_one_clear_line(rig):

@@ -10,7 +10,7 @@ import argparse
 from tfg.cli import device_cmd
 from tfg.link import messages as msgs
 
-#: Modes a user may switch to (the teleoperation ones are refused by today's firmware).
+#: Modes a user may switch to (teleop_follower is refused by today's firmware).
 MODES = tuple(m.name.lower() for m in msgs.Mode)
 
 

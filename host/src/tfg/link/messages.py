@@ -255,8 +255,10 @@ class Mode(IntEnum):
     POSITION = 1
     """width control (move_to), force limited by the ceiling"""
     TELEOP_LEADER = 2
-    """this unit is the finger-ring leader: reports width, applies feedback force (reserved: refused
-    as LINK_UNSUPPORTED until teleoperation is built)
+    """this unit is the finger-ring leader: each ring renders a virtual spring the operator squeezes
+    (pushing at most 10 N), and est_force_mN reports the operator's squeeze estimated from PWM,
+    speed and the calibration; width and speeds as in any mode. Force feedback from a follower is
+    not built yet
     """
     TELEOP_FOLLOWER = 3
     """this unit follows a leader's width over the link (reserved: refused as LINK_UNSUPPORTED until
@@ -921,7 +923,7 @@ class State(Message):
     mode: control mode
     fault_flags: latched faults
     target_force_mN (mN): force the controller aims for
-    est_force_mN (mN): estimated grip force
+    est_force_mN (mN): estimated grip force; in TELEOP_LEADER the operator's squeeze on the rings
     ceiling_mN (mN): force ceiling in effect
     width_um (um): opening between the fingers
     finger_vel_um_s (um/s, 2 values): finger velocities, closing positive
