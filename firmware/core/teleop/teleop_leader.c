@@ -44,7 +44,12 @@ teleop_cfg_t teleop_default_cfg(void)
         // the ring being pushed about.
         .accel_max_um_s2 = 300000,
         .speed_per_count_um_s = 61, // datasheet: 61 rev/min at 885 counts, 53.4 mm per turn
-        .bemf_permille = 900,
+        // Back-EMF and gear losses damp a ring ~3.3 N per mm/s at the ring. Made up in full,
+        // the ~46 kg the rotor reflects to the ring swings on the operator's fingertip
+        // compliance and comes to rest on either side of friction, which the estimate then
+        // cannot tell; a quarter left (~0.8 N per mm/s) lets it settle from the side it
+        // came (leader_spring scenario: stiffness within 4 %, estimate within 0.11 N RMS).
+        .bemf_permille = 750,
         .bemf_max_um_s = 60000, // the free ring's speed at full drive: never more to make up
         .fric_permille = 1000,
         .dither = true,
@@ -274,7 +279,10 @@ void teleop_step(teleop_leader_t *t, const teleop_in_t *in, uint32_t dt_us, tele
         bool settled = t->rest_us[i] >= (uint32_t)t->cfg.settle_us && !accel;
         // Inside the band a resting ring may be pressed by no one at all.
         bool clear = op > out->band_mN;
-        uint8_t q = settled && clear ? TELEOP_Q_GOOD : TELEOP_Q_DEGRADED;
+        // At the push limit the spring gives no more: an operator pressing harder closes the
+        // ring onto its stop, which takes the rest unseen, so the estimate is a floor.
+        bool saturated = out->limited;
+        uint8_t q = settled && clear && !saturated ? TELEOP_Q_GOOD : TELEOP_Q_DEGRADED;
         out->quality[i] = q;
         worst = q < worst ? q : worst;
         sum += op;

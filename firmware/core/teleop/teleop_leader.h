@@ -26,7 +26,7 @@
 /// Operator-force estimate quality.
 typedef enum {
     TELEOP_Q_BAD = 0,      ///< no fresh feedback: the estimate is the last one, not a reading
-    TELEOP_Q_DEGRADED = 1, ///< moving, accelerating or inside the friction band
+    TELEOP_Q_DEGRADED = 1, ///< moving, accelerating, inside the friction band or at the push limit
     TELEOP_Q_GOOD = 2,     ///< ring at rest and settled: within the stated band of the truth
 } teleop_quality_t;
 

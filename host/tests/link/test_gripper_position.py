@@ -133,7 +133,8 @@ def test_teleop_leader_springs_the_open_rings_to_the_rest_width():
     # The default leader spring rests 10 mm inside the open width: opened past rest, it
     # pulls the rings in until friction holds them (the reference build's 0.45 N of friction
     # on a 0.2 N/mm spring is 2.3 mm per ring at most), then leaves them; grasps are refused
-    # in this mode.
+    # in this mode. The quarter of the back-EMF left as damping (~0.8 N per mm/s) against
+    # 0.2 N/mm makes that a ~4 s approach.
     from hil_sim.lockstep import FirmwareNotBuilt
     from hil_sim.plant.params import GripperParams
     from hil_sim.scenarios.grip_rig import GripRig
@@ -145,7 +146,7 @@ def test_teleop_leader_springs_the_open_rings_to_the_rest_width():
     g = _gripper(rig)
     open_mm = g.state().width_mm
     g.set_mode("teleop_leader")
-    g.wait(2.0)
+    g.wait(8.0)
     st = g.state()
     assert st.mode == "TELEOP_LEADER"
     assert abs(st.width_mm - (open_mm - 10.0)) < 4.6

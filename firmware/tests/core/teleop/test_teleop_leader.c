@@ -205,8 +205,10 @@ static void test_moving_ring_estimate_takes_the_back_emf_off(void **state)
         sum += n >= 50 ? out.op_force_mN : 0;
         assert_int_equal(out.op_quality, TELEOP_Q_DEGRADED);
     }
-    // 20 mm/s alone is ~330 counts (~65 N) of back-EMF.
-    assert_true(out.pwm[0] > 250);
+    // The back-EMF share of 20 mm/s (~250 counts at 3/4) less the spring's push open
+    // (4 N, ~20 counts) and friction.
+    int32_t bemf = 20000 * tl.cfg.bemf_permille / 1000 / tl.cfg.speed_per_count_um_s;
+    assert_in_range(out.pwm[0], bemf - 30, bemf - 15);
     assert_in_range((int32_t)(sum / 50), f - 40, f + 40);
 }
 
@@ -223,6 +225,9 @@ static void test_quality_flags(void **state)
     assert_true(teleop_set_spring(&tl, &soft));
     out = hold(travel_for(600), 65536, 100); // 0.3 N: inside the breakaway friction
     assert_true(out.op_force_mN < out.band_mN);
+    assert_int_equal(out.op_quality, TELEOP_Q_DEGRADED);
+    out = hold(travel_for(30000), 65536, 100); // the spring asks 16 N: held at 10 N
+    assert_true(out.limited);
     assert_int_equal(out.op_quality, TELEOP_Q_DEGRADED);
     teleop_in_t in = at(travel_for(8000), 0);
     in.valid[1] = false;

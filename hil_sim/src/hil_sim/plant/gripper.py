@@ -33,6 +33,8 @@ from hil_sim.xl430.servo import XL430
 
 #: Observer: called after every plant step with the plant and the step length (s).
 Observer = Callable[["GripperPlant", float], None]
+#: External push on a carriage: (finger index, travel m, closing speed m/s) -> closing force (N).
+ExternalPush = Callable[[int, float, float], float]
 
 
 @dataclass(frozen=True)
@@ -101,6 +103,7 @@ class GripperPlant:
         self._quiet_ns = max(self._h_ns, int(round(self.params.quiet_step_s * 1e9)))
         self._quiet = False
         self._observers: list[Observer] = []
+        self._push: ExternalPush | None = None
         self.body: ObjectBody | None = None
         self.events = EventLog()
         self.set_object(obj, centre_m=object_centre_m)
@@ -171,6 +174,13 @@ class GripperPlant:
             raise ValueError(f"tip place {place!r} is not air, liquid or target")
         body.dropper.tip = place
 
+    def set_external_push(self, fn: ExternalPush | None) -> None:
+        """Something outside the jaw pushing the carriages (an operator's fingers in rings on
+        a teleoperation leader): fn gives finger i's closing force (N, negative pulls open) at
+        its pulley travel and closing speed, evaluated at every servo substep like the pads."""
+        self._push = fn
+        self._quiet = False
+
     def add_observer(self, fn: Observer) -> None:
         """Call fn(plant, step_s) after every plant step (e.g. a load cell)."""
         self._observers.append(fn)
@@ -240,7 +250,8 @@ class GripperPlant:
         def load(angle_rad: float, velocity_rad_s: float) -> float:
             x = sign * r * (angle_rad - theta0)
             v = sign * r * velocity_rad_s
-            return -sign * r * (self._finger_force(i, x, v) + self._visc * v)
+            push = self._push(i, x, v) if self._push is not None else 0.0
+            return -sign * r * (self._finger_force(i, x, v) + self._visc * v - push)
 
         return load
 
