@@ -5,8 +5,9 @@ compliance (hil_sim.plant.operator). Simulated time only.
 
 Bounds: the brief's targets (stiffness within 10 % of the set k, operator-force estimate within
 0.3 N RMS at held squeezes), chatter at a held squeeze under 0.5 mm/s peak to peak (the
-Present Velocity step is 0.2 mm/s), and the 10 N most push, measured as the true force on the
-operator's fingers while the rings follow them open."""
+Present Velocity step is 0.2 mm/s), the estimate within 0.5 N while squeezing at 10 mm/s (it
+is degraded there: inertia and the speed's steps), and the 10 N most push, measured as the
+true force on the operator's fingers while the rings follow them open."""
 
 from __future__ import annotations
 
@@ -16,7 +17,7 @@ import pytest
 
 from hil_sim.grip_lockstep import ERR
 from hil_sim.scenarios.leader_rig import LeaderRig, Spring
-from hil_sim.scenarios.leader_spring import squeeze_to, stiffness_run
+from hil_sim.scenarios.leader_spring import squeeze_drag, squeeze_to, stiffness_run
 
 K_TOL = 0.10
 EST_RMS_N = 0.3
@@ -57,6 +58,16 @@ def test_operator_force_estimate_at_held_squeezes():
             assert h.quality == 2
     rms = math.sqrt(sum(e * e for e in errors) / len(errors))
     assert rms <= EST_RMS_N, f"estimate errors {errors}"
+
+
+def test_estimate_while_squeezing_includes_the_drag_the_operator_pushes_through():
+    # The drive makes up only part of the back-EMF, so a squeezing operator pushes more than
+    # the spring; the estimate subtracts all of the back-EMF and must see that extra too.
+    _rig()
+    d = squeeze_drag()
+    assert d["speed_mm_s"] > 5.0
+    assert d["drag_N"] > 1.0  # resists the squeeze
+    assert abs(d["est_err_N"]) < 0.5
 
 
 def test_the_rings_never_push_harder_than_10N():

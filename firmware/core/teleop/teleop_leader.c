@@ -154,12 +154,12 @@ static int32_t tl_scale_q8(int64_t q8, int32_t scale_q16)
     return (int32_t)(q8 * scale_q16 / 65536);
 }
 
-// PWM (Q8, closing positive) the ring's own speed takes: the back-EMF share made up.
-static int32_t tl_bemf_q8(const teleop_leader_t *t, int32_t speed_um_s)
+// PWM (Q8, closing positive) permille/1000 of the ring's back-EMF takes at its speed.
+static int32_t tl_bemf_q8(const teleop_leader_t *t, int32_t speed_um_s, int32_t permille)
 {
     const teleop_cfg_t *k = &t->cfg;
     int64_t v = tl_clamp64(speed_um_s, -k->bemf_max_um_s, k->bemf_max_um_s);
-    return (int32_t)(v * (1 << FORCE_PWM_Q) * k->bemf_permille / 1000 / k->speed_per_count_um_s);
+    return (int32_t)(v * (1 << FORCE_PWM_Q) * permille / 1000 / k->speed_per_count_um_s);
 }
 
 static int16_t tl_quantise(teleop_leader_t *t, unsigned i, int32_t pwm_q8)
@@ -220,7 +220,7 @@ static int16_t tl_drive(teleop_leader_t *t, unsigned i, const teleop_in_t *in, t
     int64_t motor = (int64_t)f - (int64_t)t->dir[i] * fric * t->cfg.fric_permille / 1000;
     motor = tl_clamp64(motor, -limit, limit);
     int32_t open_q8 = tl_scale_q8(tl_pwm_for_q8(cal, (int32_t)motor), in->scale_q16[i]);
-    int32_t bemf_q8 = tl_bemf_q8(t, v);
+    int32_t bemf_q8 = tl_bemf_q8(t, v, t->cfg.bemf_permille);
     int16_t pwm = tl_quantise(t, i, bemf_q8 - open_q8);
     // Last: the stall part of the whole counts sent (the PWM less the back-EMF share)
     // never asks the motor for more than the limit, either way.
@@ -235,13 +235,20 @@ static int16_t tl_drive(teleop_leader_t *t, unsigned i, const teleop_in_t *in, t
     return (int16_t)p;
 }
 
-// The operator's squeeze on ring i (mN) from the PWM the servo applied.
+// The operator's squeeze on ring i (mN) from the PWM the servo applied. The motor's torque
+// is what that PWM makes less all of the back-EMF of the ring's speed (the drive makes up
+// only a share), so a ring squeezed fast reads the damping the operator pushes through.
+// Below the stall speed the reading is one or two Present Velocity steps (204 um/s each)
+// on a creep of tens of um/s, as large as its own error: there the estimate takes off only
+// the share the drive made up, which leaves the law's force, and the unseen rest of the
+// drag (a quarter of one step, ~0.17 N) is inside the band.
 static int32_t tl_estimate(const teleop_leader_t *t, unsigned i, const teleop_in_t *in,
                            teleop_out_t *out)
 {
     const force_calib_t *cal = t->cal;
-    int64_t stall_q8 =
-        ((int64_t)in->present_pwm[i] * (1 << FORCE_PWM_Q)) - tl_bemf_q8(t, in->speed_um_s[i]);
+    bool creeping = tl_abs(in->speed_um_s[i]) < t->cfg.stall_speed_um_s;
+    int64_t stall_q8 = ((int64_t)in->present_pwm[i] * (1 << FORCE_PWM_Q)) -
+                       tl_bemf_q8(t, in->speed_um_s[i], creeping ? t->cfg.bemf_permille : 1000);
     int32_t scale = in->scale_q16[i] > 0 ? in->scale_q16[i] : 65536;
     int32_t motor_open = -tl_force_of_q8(cal, stall_q8 * 65536 / scale);
     out->motor_mN[i] = motor_open;

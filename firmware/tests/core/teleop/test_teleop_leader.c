@@ -191,11 +191,11 @@ static void test_after_a_squeeze_friction_is_on_the_operators_side(void **state)
     assert_in_range(still.motor_mN[0], f - fric - 250, f - fric + 250); // one count of dither
 }
 
-static void test_moving_ring_estimate_takes_the_back_emf_off(void **state)
+// Squeezes the rings at 20 mm/s for 100 ticks, Present PWM the PWM sent; the mean estimate
+// over the second half (mN) and the last PWM (counts).
+static int32_t squeeze_fast(int32_t travel_um, int16_t *pwm_out)
 {
-    (void)state;
-    int32_t f = teleop_spring_force_mN(&tl, travel_for(8000), 0);
-    teleop_in_t in = at(travel_for(8000), 20000); // squeezed at 20 mm/s
+    teleop_in_t in = at(travel_um, 20000);
     teleop_out_t out = {0};
     int64_t sum = 0;
     for (int n = 0; n < 100; n++) {
@@ -205,11 +205,26 @@ static void test_moving_ring_estimate_takes_the_back_emf_off(void **state)
         sum += n >= 50 ? out.op_force_mN : 0;
         assert_int_equal(out.op_quality, TELEOP_Q_DEGRADED);
     }
-    // The back-EMF share of 20 mm/s (~250 counts at 3/4) less the spring's push open
-    // (4 N, ~20 counts) and friction.
-    int32_t bemf = 20000 * tl.cfg.bemf_permille / 1000 / tl.cfg.speed_per_count_um_s;
-    assert_in_range(out.pwm[0], bemf - 30, bemf - 15);
-    assert_in_range((int32_t)(sum / 50), f - 40, f + 40);
+    *pwm_out = out.pwm[0];
+    return (int32_t)(sum / 50);
+}
+
+static void test_moving_ring_estimate_takes_the_back_emf_off(void **state)
+{
+    (void)state;
+    int32_t f = teleop_spring_force_mN(&tl, travel_for(8000), 0);
+    int16_t pwm;
+    // The drive makes up the whole back-EMF: the operator pushes just the spring.
+    tl.cfg.bemf_permille = 1000;
+    int32_t op = squeeze_fast(travel_for(8000), &pwm);
+    assert_true(pwm > 300); // 20 mm/s alone is ~330 counts of back-EMF
+    assert_in_range(op, f - 40, f + 40);
+    // A quarter left: the operator pushes through that quarter too (~82 counts at ~0.2 N per
+    // count, the datasheet's slope within 25 %), and the estimate says so.
+    tl.cfg.bemf_permille = 750;
+    op = squeeze_fast(travel_for(8000), &pwm);
+    int32_t left_counts = 20000 / tl.cfg.speed_per_count_um_s / 4;
+    assert_in_range(op - f, left_counts * 150, left_counts * 250);
 }
 
 static void test_quality_flags(void **state)

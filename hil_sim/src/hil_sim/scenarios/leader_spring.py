@@ -10,7 +10,8 @@ push limit); the emulated stiffness is the least-squares slope of the true finge
 against the true ring squeeze past rest. At each hold: the peak-to-peak true ring speed
 (chatter) and the estimate's error. Estimate: held squeezes of 0.5-20 N on a 0.5 N/mm
 spring; beyond the push limit the fingers overpower the rings (they close to the stop), so
-those points say what the estimate reads there, not how well it tracks. Prints Markdown
+those points say what the estimate reads there, not how well it tracks. Drag: the force felt
+above the spring while squeezing at 10 mm/s, and the estimate's error meanwhile. Prints Markdown
 tables; nothing is asserted (tests/test_teleop_leader.py does).
 """
 
@@ -75,6 +76,32 @@ def estimate_run(calib=None) -> list[Hold]:
     return out
 
 
+def squeeze_drag(calib=None, speed_m_s: float = SQUEEZE_SPEED_M_S) -> dict:
+    """While the fingers squeeze an EST_K_N_PER_MM spring at speed_m_s: the true force above
+    the spring's (the damping the drive leaves, N), the ring speed (mm/s) and the
+    estimate's error against the true force (N), means over the ramp's second half."""
+    spring = Spring(EST_K_N_PER_MM)
+    rig = LeaderRig(calib=calib)
+    rig.start(spring)
+    rest_m = rig.rest_travel_m(spring)
+    n = int(0.02 / speed_m_s / 1e-3)  # 20 mm of finger travel
+    drag = speed = err = 0.0
+    samples = 0
+    for k in range(1, n + 1):
+        for i in (0, 1):
+            rig.fingers.command(i, rest_m + speed_m_s * k * 1e-3, speed_m_s)
+        rig.run_ms(1.0)
+        if k > n // 2:
+            st = rig.fw.grip_status()
+            x_mm = (rig.ring_travel_m(0) - rest_m) * 1e3
+            f = rig.true_force_N(0)
+            drag += f - spring.k_N_per_mm * x_mm
+            speed += rig.ring_speed_m_s(0) * 1e3
+            err += st.op_force_mN / 1000 - 0.5 * (f + rig.true_force_N(1))
+            samples += 1
+    return {"drag_N": drag / samples, "speed_mm_s": speed / samples, "est_err_N": err / samples}
+
+
 def rms(errors: list[float]) -> float:
     return math.sqrt(sum(e * e for e in errors) / len(errors)) if errors else float("nan")
 
@@ -100,6 +127,10 @@ def report(name: str, calib) -> None:
     inside = [h.est_N - h.force_N for h in holds if h.force_N <= 10.0]
     print(f"\nRMS error 0.5-10 N (the rings' range): {rms(inside):.3f} N; above 10 N the "
           f"fingers overpower the rings and the estimate reads the motor's limit.")
+    d = squeeze_drag(calib)
+    print(f"\nSqueezing at {d['speed_mm_s']:.1f} mm/s: {d['drag_N']:+.2f} N felt above the "
+          f"spring (the back-EMF damping the drive leaves); estimate error while moving "
+          f"{d['est_err_N']:+.2f} N (quality degraded).")
 
 
 def main(argv: Sequence[str] | None = None) -> int:
