@@ -277,6 +277,20 @@ static tfg_err_t op_calib_drive(uint32_t now_us, const int16_t pwm[2])
     return grip_app_calib_drive(now_us, p);
 }
 
+static tfg_err_t op_set_leader_spring(uint32_t now_us, const link_set_leader_spring_t *m)
+{
+    (void)now_us;
+    // rest_width_um is schema-bounded to 200 mm: it fits an int32_t.
+    teleop_spring_t s = {
+        .stiffness_mN_per_mm = m->stiffness_mN_per_mm,
+        .preload_mN = m->preload_mN,
+        .rest_width_um = (int32_t)m->rest_width_um,
+        .damping_mN_per_mm_s = m->damping_mN_per_mm_s,
+        .push_max_mN = m->push_max_mN,
+    };
+    return grip_app_set_leader_spring(&s);
+}
+
 static tfg_err_t op_set_thermal_mode(uint32_t now_us, uint8_t mode)
 {
     (void)now_us;
@@ -318,6 +332,7 @@ static const link_srv_ops_t grip_ops = {
     .tactile_chunk = tactile_link_chunk,
     .calib_drive = op_calib_drive,
     .set_thermal_mode = op_set_thermal_mode,
+    .set_leader_spring = op_set_leader_spring,
 };
 
 void link_app_init(uint32_t now_us, uint32_t control_period_us)

@@ -244,6 +244,7 @@ static void dispatch(link_srv_t *s, const link_msg_t *m, uint16_t seq, uint32_t 
         break;
     case LINK_MSG_CALIB_DRIVE:
     case LINK_MSG_SET_THERMAL_MODE:
+    case LINK_MSG_SET_LEADER_SPRING:
         link_srv_on_calib_cmd(s, m, seq, now_us);
         break;
     case LINK_MSG_VISUAL_TOKENS:

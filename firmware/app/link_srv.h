@@ -76,6 +76,9 @@ typedef struct {
     tfg_err_t (*calib_drive)(uint32_t now_us, const int16_t pwm[2]);
     /// set_thermal_mode: link_thermal_mode_t. NULL: fixed compensation, refused.
     tfg_err_t (*set_thermal_mode)(uint32_t now_us, uint8_t mode);
+    /// set_leader_spring: the leader's spring (schema-checked; the grip clamps it again,
+    /// TFG_ERR_LIMIT_FORCE when it did). NULL: no teleoperation leader, refused.
+    tfg_err_t (*set_leader_spring)(uint32_t now_us, const link_set_leader_spring_t *spring);
 } link_srv_ops_t;
 
 /// Counters since init.

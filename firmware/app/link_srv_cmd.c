@@ -158,6 +158,8 @@ void link_srv_on_calib_cmd(link_srv_t *s, const link_msg_t *m, uint16_t seq, uin
         rc = s->ops->calib_drive(now_us, m->u.calib_drive.pwm);
     } else if (m->id == LINK_MSG_SET_THERMAL_MODE && s->ops->set_thermal_mode != NULL) {
         rc = s->ops->set_thermal_mode(now_us, m->u.set_thermal_mode.thermal_mode);
+    } else if (m->id == LINK_MSG_SET_LEADER_SPRING && s->ops->set_leader_spring != NULL) {
+        rc = s->ops->set_leader_spring(now_us, &m->u.set_leader_spring);
     }
     // A clamp (LIMIT_*) still drives: link_srv_done acks it as executed with the code.
     link_srv_done(s, m->id, seq, rc, 0, now_us);

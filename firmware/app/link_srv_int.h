@@ -38,7 +38,8 @@ void link_srv_on_reboot(link_srv_t *s, uint8_t id, uint16_t seq, uint32_t now_us
 /// clear_faults: OK if none of mask is still present, else TFG_ERR_GRIP_FAULT_ACTIVE.
 void link_srv_on_clear_faults(link_srv_t *s, uint32_t mask, uint16_t seq, uint32_t now_us);
 
-/// calib_drive / set_thermal_mode: handed to their ops (refused as unsupported without one).
+/// calib_drive / set_thermal_mode / set_leader_spring: handed to their ops (refused as unsupported
+/// without one).
 void link_srv_on_calib_cmd(link_srv_t *s, const link_msg_t *m, uint16_t seq, uint32_t now_us);
 
 #endif

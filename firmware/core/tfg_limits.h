@@ -23,5 +23,7 @@
 #define TFG_LIMIT_CALIB_SLOPE_MAX_mN_per_count 400
 /// PWM for 45 N, strongest build (force_calib.h), 25 degC: the clamp without one (count)
 #define TFG_LIMIT_PWM_45N_UNCALIBRATED 171
+/// most a teleoperation leader's ring may push the operator's finger (mN)
+#define TFG_LIMIT_TELEOP_PUSH_MAX_mN 10000
 
 #endif

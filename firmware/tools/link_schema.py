@@ -34,7 +34,8 @@ TYPES = {  # name: (bytes, C type, struct format char, lowest, highest)
 }
 
 # Physical units and the suffix a field name carrying them must end with.
-UNIT_SUFFIX = {"mN": "_mN", "mN/count": "_mN_per_count", "um": "_um", "mm/s": "_mm_s",
+UNIT_SUFFIX = {"mN": "_mN", "mN/count": "_mN_per_count", "mN/mm": "_mN_per_mm",
+               "mN/(mm/s)": "_mN_per_mm_s", "um": "_um", "mm/s": "_mm_s",
                "um/s": "_um_s", "dC": "_dC", "us": "_us", "ms": "_ms", "permille": "_permille",
                "bytes": "", "count": "", "taxel": "", "": ""}
 

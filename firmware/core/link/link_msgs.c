@@ -103,6 +103,7 @@ static const link_msg_info_t link_msg_infos[LINK_N_MSGS] = {
     {"clear_faults", LINK_MSG_CLEAR_FAULTS, LINK_CLASS_COMMAND, LINK_DIR_TO_DEVICE, LINK_MSG_ACK, false, 4u, 4u, 0u},
     {"calib_drive", LINK_MSG_CALIB_DRIVE, LINK_CLASS_COMMAND, LINK_DIR_TO_DEVICE, LINK_MSG_ACK, false, 8u, 8u, 0u},
     {"set_thermal_mode", LINK_MSG_SET_THERMAL_MODE, LINK_CLASS_COMMAND, LINK_DIR_TO_DEVICE, LINK_MSG_ACK, false, 1u, 1u, 0u},
+    {"set_leader_spring", LINK_MSG_SET_LEADER_SPRING, LINK_CLASS_COMMAND, LINK_DIR_TO_DEVICE, LINK_MSG_ACK, false, 12u, 12u, 0u},
     {"ack", LINK_MSG_ACK, LINK_CLASS_REPLY, LINK_DIR_TO_HOST, 0u, false, 9u, 9u, 0u},
     {"hello_reply", LINK_MSG_HELLO_REPLY, LINK_CLASS_REPLY, LINK_DIR_TO_HOST, 0u, true, 45u, 320u, 0u},
     {"calib_chunk", LINK_MSG_CALIB_CHUNK, LINK_CLASS_REPLY, LINK_DIR_TO_HOST, 0u, false, 12u, 268u, 1u},
@@ -740,6 +741,52 @@ tfg_err_t link_set_thermal_mode_decode(link_set_thermal_mode_t *m, const uint8_t
     return TFG_OK;
 }
 
+tfg_err_t link_set_leader_spring_encode(const link_set_leader_spring_t *m, uint8_t *buf, size_t cap, size_t *n_out)
+{
+    size_t len = 12u;
+    if (buf == NULL || n_out == NULL || cap < len) {
+        return TFG_ERR_LINK_ARG;
+    }
+    link_put_u16(&buf[0u], m->stiffness_mN_per_mm);
+    link_put_u16(&buf[2u], m->preload_mN);
+    link_put_u32(&buf[4u], m->rest_width_um);
+    link_put_u16(&buf[8u], m->damping_mN_per_mm_s);
+    link_put_u16(&buf[10u], m->push_max_mN);
+    *n_out = len;
+    return TFG_OK;
+}
+
+tfg_err_t link_set_leader_spring_decode(link_set_leader_spring_t *m, const uint8_t *buf, size_t n)
+{
+    if (n < 12u) {
+        return TFG_ERR_LINK_PAYLOAD_SHORT;
+    }
+    if (n > 12u) {
+        return TFG_ERR_LINK_PAYLOAD_LONG;
+    }
+    m->stiffness_mN_per_mm = link_get_u16(&buf[0u]);
+    if (m->stiffness_mN_per_mm > 5000u) {
+        return TFG_ERR_LINK_FIELD_RANGE;
+    }
+    m->preload_mN = link_get_u16(&buf[2u]);
+    if (m->preload_mN > 10000u) {
+        return TFG_ERR_LINK_FIELD_RANGE;
+    }
+    m->rest_width_um = link_get_u32(&buf[4u]);
+    if (m->rest_width_um > 200000u) {
+        return TFG_ERR_LINK_FIELD_RANGE;
+    }
+    m->damping_mN_per_mm_s = link_get_u16(&buf[8u]);
+    if (m->damping_mN_per_mm_s > 200u) {
+        return TFG_ERR_LINK_FIELD_RANGE;
+    }
+    m->push_max_mN = link_get_u16(&buf[10u]);
+    if (m->push_max_mN > 10000u) {
+        return TFG_ERR_LINK_FIELD_RANGE;
+    }
+    return TFG_OK;
+}
+
 tfg_err_t link_ack_encode(const link_ack_t *m, uint8_t *buf, size_t cap, size_t *n_out)
 {
     size_t len = 9u;
@@ -1175,22 +1222,24 @@ const link_msg_info_t *link_msg_find(uint8_t id)
         return &link_msg_infos[18];
     case LINK_MSG_SET_THERMAL_MODE:
         return &link_msg_infos[19];
-    case LINK_MSG_ACK:
+    case LINK_MSG_SET_LEADER_SPRING:
         return &link_msg_infos[20];
-    case LINK_MSG_HELLO_REPLY:
+    case LINK_MSG_ACK:
         return &link_msg_infos[21];
-    case LINK_MSG_CALIB_CHUNK:
+    case LINK_MSG_HELLO_REPLY:
         return &link_msg_infos[22];
-    case LINK_MSG_PONG:
+    case LINK_MSG_CALIB_CHUNK:
         return &link_msg_infos[23];
-    case LINK_MSG_EVENT:
+    case LINK_MSG_PONG:
         return &link_msg_infos[24];
-    case LINK_MSG_STATE:
+    case LINK_MSG_EVENT:
         return &link_msg_infos[25];
-    case LINK_MSG_TACTILE_CHUNK:
+    case LINK_MSG_STATE:
         return &link_msg_infos[26];
-    case LINK_MSG_LINK_STATUS:
+    case LINK_MSG_TACTILE_CHUNK:
         return &link_msg_infos[27];
+    case LINK_MSG_LINK_STATUS:
+        return &link_msg_infos[28];
     default:
         return NULL;
     }
@@ -1240,6 +1289,8 @@ tfg_err_t link_msg_decode(link_msg_t *m, uint8_t id, const uint8_t *buf, size_t 
         return link_calib_drive_decode(&m->u.calib_drive, buf, n);
     case LINK_MSG_SET_THERMAL_MODE:
         return link_set_thermal_mode_decode(&m->u.set_thermal_mode, buf, n);
+    case LINK_MSG_SET_LEADER_SPRING:
+        return link_set_leader_spring_decode(&m->u.set_leader_spring, buf, n);
     case LINK_MSG_ACK:
         return link_ack_decode(&m->u.ack, buf, n);
     case LINK_MSG_HELLO_REPLY:
@@ -1304,6 +1355,8 @@ tfg_err_t link_msg_encode(const link_msg_t *m, uint8_t *buf, size_t cap, size_t 
         return link_calib_drive_encode(&m->u.calib_drive, buf, cap, n_out);
     case LINK_MSG_SET_THERMAL_MODE:
         return link_set_thermal_mode_encode(&m->u.set_thermal_mode, buf, cap, n_out);
+    case LINK_MSG_SET_LEADER_SPRING:
+        return link_set_leader_spring_encode(&m->u.set_leader_spring, buf, cap, n_out);
     case LINK_MSG_ACK:
         return link_ack_encode(&m->u.ack, buf, cap, n_out);
     case LINK_MSG_HELLO_REPLY:

@@ -14,10 +14,10 @@
 #include "tfg_err.h"
 
 #define LINK_PROTO_VERSION 1u ///< protocol version in every frame header
-#define LINK_SCHEMA_HASH UINT32_C(0x7F4BF48D) ///< SHA-256 of the schema's wire content, first 4 bytes LE
+#define LINK_SCHEMA_HASH UINT32_C(0x21601663) ///< SHA-256 of the schema's wire content, first 4 bytes LE
 #define LINK_MAX_PAYLOAD 320u ///< longest payload of any frame (bytes)
 #define LINK_CHUNK_BYTES 256u ///< data bytes per transfer chunk (bytes)
-#define LINK_N_MSGS 28u ///< messages in the schema (count)
+#define LINK_N_MSGS 29u ///< messages in the schema (count)
 #define LINK_N_ERRS 71u ///< error codes in tfg_err.h (count)
 #define LINK_FRAMING_DELIM 0u ///< frame delimiter byte (count)
 #define LINK_FRAMING_HEADER_LEN 9u ///< header bytes: version, message ID, flags, sequence number (2), sender time (4) (bytes)
@@ -48,6 +48,7 @@ enum {
     LINK_MSG_CLEAR_FAULTS = 0x12, ///< command
     LINK_MSG_CALIB_DRIVE = 0x13, ///< command
     LINK_MSG_SET_THERMAL_MODE = 0x14, ///< command
+    LINK_MSG_SET_LEADER_SPRING = 0x15, ///< command
     LINK_MSG_ACK = 0x40, ///< reply
     LINK_MSG_HELLO_REPLY = 0x41, ///< reply
     LINK_MSG_CALIB_CHUNK = 0x42, ///< reply
@@ -429,6 +430,24 @@ tfg_err_t link_set_thermal_mode_encode(const link_set_thermal_mode_t *m, uint8_t
 /// Decode n payload bytes into *m (undefined on error): PAYLOAD_SHORT/LONG, FIELD_RANGE.
 tfg_err_t link_set_thermal_mode_decode(link_set_thermal_mode_t *m, const uint8_t *buf, size_t n);
 
+/// set_leader_spring (0x15, command, to device): The spring each finger ring renders in
+/// TELEOP_LEADER (taken in any mode, at once; not stored: every boot starts with 0.2 N/mm, no
+/// preload, rest 10 mm inside the open width, no damping, 10 N). Force = preload + stiffness x
+/// squeeze past the rest width + damping x ring speed, at most push_max_mN. The firmware clamps
+/// each value to what it allows again (ack detail LIMIT_FORCE when it had to).
+#define LINK_SET_LEADER_SPRING_LEN 12u ///< payload length (bytes)
+typedef struct {
+    uint16_t stiffness_mN_per_mm; ///< force per mm of squeeze past the rest width, each ring (mN/mm, 0..5000)
+    uint16_t preload_mN; ///< force as soon as a ring is squeezed past rest (mN, 0..10000)
+    uint32_t rest_width_um; ///< ring opening where the spring starts (um, 0..200000)
+    uint16_t damping_mN_per_mm_s; ///< force per mm/s of ring speed, resisting it (mN/(mm/s), 0..200)
+    uint16_t push_max_mN; ///< most a ring pushes the operator's finger (mN, 0..10000)
+} link_set_leader_spring_t;
+/// Encode *m into buf (cap bytes); *n_out = payload length. LINK_ARG if it does not fit.
+tfg_err_t link_set_leader_spring_encode(const link_set_leader_spring_t *m, uint8_t *buf, size_t cap, size_t *n_out);
+/// Decode n payload bytes into *m (undefined on error): PAYLOAD_SHORT/LONG, FIELD_RANGE.
+tfg_err_t link_set_leader_spring_decode(link_set_leader_spring_t *m, const uint8_t *buf, size_t n);
+
 /// ack (0x40, reply, to host): Answer to a command: err = OK (done or started) or why it was
 /// refused.
 #define LINK_ACK_LEN 9u ///< payload length (bytes)
@@ -619,6 +638,7 @@ typedef struct {
         link_clear_faults_t clear_faults; ///< LINK_MSG_CLEAR_FAULTS
         link_calib_drive_t calib_drive; ///< LINK_MSG_CALIB_DRIVE
         link_set_thermal_mode_t set_thermal_mode; ///< LINK_MSG_SET_THERMAL_MODE
+        link_set_leader_spring_t set_leader_spring; ///< LINK_MSG_SET_LEADER_SPRING
         link_ack_t ack; ///< LINK_MSG_ACK
         link_hello_reply_t hello_reply; ///< LINK_MSG_HELLO_REPLY
         link_calib_chunk_t calib_chunk; ///< LINK_MSG_CALIB_CHUNK

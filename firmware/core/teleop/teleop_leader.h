@@ -18,8 +18,10 @@
 #include <stdint.h>
 
 #include "force/force_calib.h"
+#include "tfg_limits.h"
 
-#define TELEOP_PUSH_LIMIT_mN 10000          ///< most a ring may ever push a finger (mN)
+#define TELEOP_PUSH_LIMIT_mN                                                                       \
+    TFG_LIMIT_TELEOP_PUSH_MAX_mN            ///< most a ring may ever push a finger (mN)
 #define TELEOP_STIFFNESS_MAX_mN_per_mm 5000 ///< stiffest spring accepted (mN per mm)
 #define TELEOP_DAMPING_MAX_mN_per_mm_s 200  ///< most damping accepted (mN per mm/s)
 

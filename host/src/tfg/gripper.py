@@ -614,6 +614,23 @@ class Gripper:
                 raise ValueError(f"unknown thermal mode {mode!r} (one of: {names})") from None
         self._command(msgs.SetThermalMode(int(mode)))
 
+    def set_leader_spring(self, stiffness_N_per_mm: float, rest_width_mm: float, *,
+                          preload_N: float = 0.0, damping_N_per_mm_s: float = 0.0,
+                          push_max_N: float = 10.0) -> None:
+        """The spring the finger rings render in "teleop_leader" mode: preload plus stiffness
+        times the squeeze past rest_width_mm, plus damping times the ring speed, pushing the
+        operator's fingers at most push_max_N (10 N at most; the firmware enforces it too).
+        Taken in any mode; not stored on the device."""
+        top_N = msgs.LIMITS["teleop_push_max_mN"] / 1000
+        if not 0.0 <= push_max_N <= top_N:
+            raise ValueError(f"push_max_N is 0..{top_N:g} N (got {push_max_N})")
+        self._command(msgs.SetLeaderSpring(
+            stiffness_mN_per_mm=int(round(stiffness_N_per_mm * 1000)),
+            preload_mN=int(round(preload_N * 1000)),
+            rest_width_um=int(round(rest_width_mm * 1000)),
+            damping_mN_per_mm_s=int(round(damping_N_per_mm_s * 1000)),
+            push_max_mN=int(round(push_max_N * 1000))))
+
     # -- telemetry -----------------------------------------------------------------------------
     def poll(self, timeout_s: float = 0.0) -> None:
         """Read what arrived (waiting up to timeout_s); pings when the link has been quiet."""

@@ -159,6 +159,27 @@ def test_teleop_leader_springs_the_open_rings_to_the_rest_width():
     assert g.state().goal_pwm == (0, 0)
 
 
+def test_leader_spring_set_over_the_link_sets_where_the_rings_rest():
+    # A 1 N/mm spring resting at 70 mm, set before the mode: the open rings are pulled in to
+    # 70 mm, within the friction band (0.35 N of breakaway left over the made-up running
+    # friction on 1 N/mm: 0.35 mm per ring).
+    from hil_sim.lockstep import FirmwareNotBuilt
+    from hil_sim.plant.params import GripperParams
+    from hil_sim.scenarios.grip_rig import GripRig
+
+    try:
+        rig = GripRig(params=GripperParams().servo_params())
+    except FirmwareNotBuilt as exc:
+        pytest.fail(str(exc))
+    g = _gripper(rig)
+    g.set_leader_spring(1.0, 70.0)
+    g.set_mode("teleop_leader")
+    g.wait(4.0)
+    assert abs(g.state().width_mm - 70.0) < 1.0
+    with pytest.raises(ValueError, match="push_max_N is 0..10 N"):
+        g.set_leader_spring(1.0, 70.0, push_max_N=45.0)
+
+
 def test_unknown_mode_name_is_one_clear_line(rig):
     g = _gripper(rig)
     with pytest.raises(ValueError, match="unknown mode 'speed'"):

@@ -19,9 +19,9 @@ from tfg.link.codec import F, LinkError, Message, MsgClass, MsgSpec
 
 PROTO_VERSION = 1
 """Protocol version in every frame header and in the handshake."""
-SCHEMA_HASH = 0x7F4BF48D
+SCHEMA_HASH = 0x21601663
 """First 4 bytes (little-endian) of SCHEMA_SHA256: the handshake compares it."""
-SCHEMA_SHA256 = "8df44b7f5b22f4f707e38ed5ba4b35203714a70c527f618e248b07f41cc01202"
+SCHEMA_SHA256 = "6316602173900b75e279fad584d9d6f05a7ec50e00b6c950aabab10c61c9b5a1"
 """SHA-256 of the canonical JSON of the schema's wire content (not its doc strings)."""
 MAX_PAYLOAD = 320
 """Longest payload of any frame (bytes)."""
@@ -43,6 +43,8 @@ CALIB_SLOPE_MAX_mN_per_count = 400
 """most slope a calibration table may have: twice the datasheet's (mN/count)."""
 PWM_45N_UNCALIBRATED = 171
 """PWM for 45 N, strongest build (force_calib.h), 25 degC: the clamp without one (count)."""
+TELEOP_PUSH_MAX_mN = 10000
+"""most a teleoperation leader's ring may push the operator's finger (mN)."""
 FRAMING_DELIM = 0
 """frame delimiter byte (count)."""
 FRAMING_HEADER_LEN = 9
@@ -64,6 +66,7 @@ LIMITS: dict[str, int] = {
     "calib_slope_min_mN_per_count": CALIB_SLOPE_MIN_mN_per_count,
     "calib_slope_max_mN_per_count": CALIB_SLOPE_MAX_mN_per_count,
     "pwm_45N_uncalibrated": PWM_45N_UNCALIBRATED,
+    "teleop_push_max_mN": TELEOP_PUSH_MAX_mN,
 }
 """The schema's [limits] by name (raw units: the suffix of the name)."""
 
@@ -753,6 +756,37 @@ class SetThermalMode(Message):
 
 
 @dataclass
+class SetLeaderSpring(Message):
+    """The spring each finger ring renders in TELEOP_LEADER (taken in any mode, at once; not stored:
+    every boot starts with 0.2 N/mm, no preload, rest 10 mm inside the open width, no damping, 10
+    N). Force = preload + stiffness x squeeze past the rest width + damping x ring speed, at most
+    push_max_mN. The firmware clamps each value to what it allows again (ack detail LIMIT_FORCE when
+    it had to). (command, to device, ID 0x15)
+
+    stiffness_mN_per_mm (mN/mm, 0..5000): force per mm of squeeze past the rest width, each ring
+    preload_mN (mN, 0..10000): force as soon as a ring is squeezed past rest
+    rest_width_um (um, 0..200000): ring opening where the spring starts
+    damping_mN_per_mm_s (mN/(mm/s), 0..200): force per mm/s of ring speed, resisting it
+    push_max_mN (mN, 0..10000): most a ring pushes the operator's finger
+    """
+
+    SPEC: ClassVar[MsgSpec] = MsgSpec(
+        0x15, "set_leader_spring", MsgClass.COMMAND, (
+            F("stiffness_mN_per_mm", "u16", hi=5000, unit="mN/mm"),
+            F("preload_mN", "u16", hi=10000, unit="mN"),
+            F("rest_width_um", "u32", hi=200000, unit="um"),
+            F("damping_mN_per_mm_s", "u16", hi=200, unit="mN/(mm/s)"),
+            F("push_max_mN", "u16", hi=10000, unit="mN"),
+        ), max_len=12, reply_id=0x40, extensible=False)
+
+    stiffness_mN_per_mm: int = 0
+    preload_mN: int = 0
+    rest_width_um: int = 0
+    damping_mN_per_mm_s: int = 0
+    push_max_mN: int = 0
+
+
+@dataclass
 class Ack(Message):
     """Answer to a command: err = OK (done or started) or why it was refused. (reply, to host, ID
     0x40)
@@ -1091,6 +1125,7 @@ MESSAGES: dict[int, type[Message]] = {
     ClearFaults.SPEC.id: ClearFaults,
     CalibDrive.SPEC.id: CalibDrive,
     SetThermalMode.SPEC.id: SetThermalMode,
+    SetLeaderSpring.SPEC.id: SetLeaderSpring,
     Ack.SPEC.id: Ack,
     HelloReply.SPEC.id: HelloReply,
     CalibChunk.SPEC.id: CalibChunk,
@@ -1162,11 +1197,13 @@ __all__ = [
     "SCHEMA_HASH",
     "SCHEMA_SHA256",
     "SetForce",
+    "SetLeaderSpring",
     "SetMode",
     "SetThermalMode",
     "State",
     "Stop",
     "StopMode",
+    "TELEOP_PUSH_MAX_mN",
     "TactileBaseline",
     "TactileChunk",
     "TactileRequest",
