@@ -177,6 +177,15 @@ static tfg_err_t f_set_thermal_mode(uint32_t t, uint8_t mode)
     return TFG_OK;
 }
 
+static tfg_err_t f_set_leader_spring(uint32_t t, const link_set_leader_spring_t *spring)
+{
+    (void)t;
+    lsf.n_leader_spring++;
+    lsf.last_spring = *spring;
+    // A clamp of the grip's own: taken, and said so.
+    return spring->stiffness_mN_per_mm > 3000u ? TFG_ERR_LIMIT_FORCE : TFG_OK;
+}
+
 const link_srv_ops_t lsf_ops = {
     .grasp = f_grasp,
     .set_force = f_set_force,
@@ -196,6 +205,7 @@ const link_srv_ops_t lsf_ops = {
     .tactile_chunk = f_chunk,
     .calib_drive = f_calib_drive,
     .set_thermal_mode = f_set_thermal_mode,
+    .set_leader_spring = f_set_leader_spring,
 };
 
 const link_srv_ops_t lsf_basic_ops = {

@@ -624,6 +624,43 @@ static void test_calib_drive_needs_its_magic_and_reaches_the_grip_with_both_pwms
     assert_int_equal(lsf.n_calib_drive, 2);
 }
 
+static void
+test_leader_spring_reaches_the_grip_within_the_schema_and_its_clamp_is_said(void **state)
+{
+    (void)state;
+    link_msg_t m = {.id = LINK_MSG_SET_LEADER_SPRING};
+    m.u.set_leader_spring.stiffness_mN_per_mm = 500u;
+    m.u.set_leader_spring.preload_mN = 1000u;
+    m.u.set_leader_spring.rest_width_um = 70000u;
+    m.u.set_leader_spring.damping_mN_per_mm_s = 20u;
+    m.u.set_leader_spring.push_max_mN = 8000u;
+    send_msg(&m);
+    assert_int_equal(last_ack().err, TFG_OK);
+    assert_int_equal(lsf.n_leader_spring, 1);
+    assert_int_equal(lsf.last_spring.rest_width_um, 70000u);
+    assert_int_equal(lsf.last_spring.push_max_mN, 8000u);
+    m.u.set_leader_spring.stiffness_mN_per_mm = 4000u; // the fake grip clamps this
+    send_msg(&m);
+    link_ack_t a = last_ack();
+    assert_int_equal(a.err, TFG_OK);
+    assert_int_equal(a.detail, TFG_ERR_LIMIT_FORCE);
+    // A push over the schema's 10 N never reaches the grip.
+    uint8_t p[LINK_SET_LEADER_SPRING_LEN];
+    size_t n = 0u;
+    assert_int_equal(link_set_leader_spring_encode(&m.u.set_leader_spring, p, sizeof(p), &n),
+                     TFG_OK);
+    link_put_u16(&p[10], 10001u);
+    uint8_t wire[LINK_FRAME_MAX_WIRE];
+    size_t len = frame_raw(LINK_MSG_SET_LEADER_SPRING, host_seq++, p, n, wire);
+    assert_int_equal(link_srv_rx(&srv, wire, len, 0u), len);
+    assert_int_equal(last_ack().err, TFG_ERR_LINK_FIELD_RANGE);
+    assert_int_equal(lsf.n_leader_spring, 2);
+    link_srv_init(&srv, &lsf_basic_ops); // no leader on this grip: refused
+    send_msg(&m);
+    assert_int_equal(last_ack().err, TFG_ERR_LINK_UNSUPPORTED);
+    assert_int_equal(lsf.n_leader_spring, 2);
+}
+
 static void test_clear_faults_is_refused_while_their_cause_is_present(void **state)
 {
     (void)state;
@@ -672,6 +709,8 @@ int main(void)
         cmocka_unit_test_setup(test_calib_refused_by_the_grip_travels_in_the_ack, setup),
         cmocka_unit_test_setup(test_calib_get_reads_the_record_in_chunks_with_its_crc, setup),
         cmocka_unit_test_setup(test_reboot_needs_its_magic_and_reaches_the_grip, setup),
+        cmocka_unit_test_setup(
+            test_leader_spring_reaches_the_grip_within_the_schema_and_its_clamp_is_said, setup),
         cmocka_unit_test_setup(test_calib_drive_needs_its_magic_and_reaches_the_grip_with_both_pwms,
                                setup),
         cmocka_unit_test_setup(test_clear_faults_is_refused_while_their_cause_is_present, setup),
