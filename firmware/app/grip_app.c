@@ -586,7 +586,8 @@ static void grip_leader_tick(uint32_t dt_us, const force_ctrl_fb_t *cfb,
         in.travel_um[i] = obs->travel_um[i];
         in.speed_um_s[i] = obs->speed_um_s[i];
         in.present_pwm[i] = cfb->present_pwm[i];
-        // The cooler of model and sensor: least PWM per newton, so the push errs low.
+        // The cooler of model and sensor: least PWM per newton, so the push errs low (and
+        // the estimate high, by the same 0.39 % per K the winding is warmer).
         int16_t t = cfb->winding_dC[i] < cfb->sensor_dC[i] ? cfb->winding_dC[i] : cfb->sensor_dC[i];
         in.scale_q16[i] = force_ctrl_drive_scale_q16(&g->ctrl, t, cfb->supply_dV[i]);
     }

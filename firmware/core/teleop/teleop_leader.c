@@ -48,7 +48,8 @@ teleop_cfg_t teleop_default_cfg(void)
         // the ~46 kg the rotor reflects to the ring swings on the operator's fingertip
         // compliance and comes to rest on either side of friction, which the estimate then
         // cannot tell; a quarter left (~0.8 N per mm/s) lets it settle from the side it
-        // came (leader_spring scenario: stiffness within 4 %, estimate within 0.11 N RMS).
+        // came (leader_spring scenario: stiffness within 4 %, held estimate within 0.12 N
+        // RMS). The price: the operator pushes through that quarter while squeezing.
         .bemf_permille = 750,
         .bemf_max_um_s = 60000, // the free ring's speed at full drive: never more to make up
         .fric_permille = 1000,
