@@ -34,6 +34,19 @@ static bool bus_bg_fits(const dxl_req_t *req, uint32_t now_us)
     return bus_after(a->next_tick_us, now_us + need);
 }
 
+// A periodic READ as the pending background request; the next period is its retry.
+static void bus_bg_read(uint8_t id, uint16_t addr, uint8_t len, bus_bg_kind_t kind)
+{
+    bus_app_t *a = &bus_app_g;
+    memset(&a->bg_req, 0, sizeof(a->bg_req));
+    a->bg_req.kind = DXL_REQ_READ;
+    a->bg_req.id = id;
+    a->bg_req.addr = addr;
+    a->bg_req.len = len;
+    a->bg_req.no_retry = true;
+    a->bg_pending_kind = (uint8_t)kind;
+}
+
 // Find the next background request, round robin over the servos.
 static bool bus_bg_pick(uint32_t now_us)
 {
@@ -57,23 +70,12 @@ static bool bus_bg_pick(uint32_t now_us)
             got = true;
         } else if (s->mode == BUS_SRV_ACTIVE && a->cfg.watchdog_20ms != 0u &&
                    bus_after(now_us, s->wdt_check_us)) {
-            memset(&a->bg_req, 0, sizeof(a->bg_req));
-            a->bg_req.kind = DXL_REQ_READ;
-            a->bg_req.id = s->id;
-            a->bg_req.addr = XL430_ADDR_BUS_WATCHDOG;
-            a->bg_req.len = XL430_SIZE_BUS_WATCHDOG;
-            a->bg_req.no_retry = true; // the next check is the retry
-            a->bg_pending_kind = BUS_BG_WDT_CHECK;
+            bus_bg_read(s->id, XL430_ADDR_BUS_WATCHDOG, XL430_SIZE_BUS_WATCHDOG, BUS_BG_WDT_CHECK);
             s->wdt_check_us = now_us + BUS_APP_WDT_CHECK_US;
             got = true;
         } else if (s->mode == BUS_SRV_ACTIVE && bus_after(now_us, s->supply_us)) {
-            memset(&a->bg_req, 0, sizeof(a->bg_req));
-            a->bg_req.kind = DXL_REQ_READ;
-            a->bg_req.id = s->id;
-            a->bg_req.addr = XL430_ADDR_PRESENT_INPUT_VOLTAGE;
-            a->bg_req.len = XL430_SIZE_PRESENT_INPUT_VOLTAGE;
-            a->bg_req.no_retry = true; // the next read is the retry
-            a->bg_pending_kind = BUS_BG_SUPPLY;
+            bus_bg_read(s->id, XL430_ADDR_PRESENT_INPUT_VOLTAGE, XL430_SIZE_PRESENT_INPUT_VOLTAGE,
+                        BUS_BG_SUPPLY);
             s->supply_us = now_us + BUS_APP_SUPPLY_READ_US;
             got = true;
         } else if (s->mode == BUS_SRV_DROPPED && bus_after(now_us, s->probe_at_us)) {

@@ -11,14 +11,7 @@
 
 #include "image/image_check.h"
 #include "link/link_crc32.h"
-
-#define FUZZ_CHECK(cond)                                                                           \
-    do {                                                                                           \
-        if (!(cond)) {                                                                             \
-            fprintf(stderr, "%s:%d: invariant failed: %s\n", __FILE__, __LINE__, #cond);           \
-            abort();                                                                               \
-        }                                                                                          \
-    } while (0)
+#include "fuzz_check.h"
 
 /// Largest input the target stamps and re-checks (bytes); longer inputs are only checked.
 #define FUZZ_IMAGE_MAX_B 4096u

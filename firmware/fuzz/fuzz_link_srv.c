@@ -25,14 +25,7 @@
 #include "link/link_crc32.h"
 #include "link_srv.h"
 #include "link_srv_fakes.h"
-
-#define FUZZ_CHECK(cond)                                                                           \
-    do {                                                                                           \
-        if (!(cond)) {                                                                             \
-            fprintf(stderr, "%s:%d: invariant failed: %s\n", __FILE__, __LINE__, #cond);           \
-            abort();                                                                               \
-        }                                                                                          \
-    } while (0)
+#include "fuzz_check.h"
 
 #define FUZZ_PWM_MAX TFG_LIMIT_PWM_ABS_MAX // calib_drive pwm schema bound (counts)
 #define FUZZ_DECIMATION_MAX 1000u          // telemetry_config schema bound (count)
