@@ -70,9 +70,10 @@ def test_cycle_estimate_adds_one_flash_line_fill_per_16_weight_bytes() -> None:
     assert bench_force_net.estimate_cycles(27_000, 32) == base + 2 * 5
 
 
-def test_whole_run_reports_worst_input_and_verdicts(monkeypatch, tmp_path: Path) -> None:
+def test_whole_run_reports_worst_input_and_verdicts(monkeypatch, tmp_path: Path,
+                                                    tiny_arm_elf: bytes) -> None:
     elf = tmp_path / "tfg_force_net_bench.elf"
-    elf.write_bytes(b"")
+    elf.write_bytes(tiny_arm_elf)
     elf.with_suffix(".map").write_text(MAP)
 
     class Done:
@@ -93,9 +94,9 @@ def test_missing_model_image_says_how_to_build_it(tmp_path: Path) -> None:
         bench_force_net.run_model_bench(tmp_path / "missing.elf")
 
 
-def _fake_run(monkeypatch, tmp_path: Path) -> dict:
+def _fake_run(monkeypatch, tmp_path: Path, tiny_arm_elf: bytes) -> dict:
     elf = tmp_path / "tfg_force_net_bench.elf"
-    elf.write_bytes(b"")
+    elf.write_bytes(tiny_arm_elf)
     elf.with_suffix(".map").write_text(MAP)
 
     class Done:
@@ -106,11 +107,11 @@ def _fake_run(monkeypatch, tmp_path: Path) -> dict:
     return bench_force_net.run_model_bench(elf)
 
 
-def test_a_passing_run_of_the_exported_model_is_recorded_for_the_card(monkeypatch,
-                                                                      tmp_path: Path) -> None:
+def test_a_passing_run_of_the_exported_model_is_recorded_for_the_card(
+        monkeypatch, tmp_path: Path, tiny_arm_elf: bytes) -> None:
     import json
 
-    r = _fake_run(monkeypatch, tmp_path)
+    r = _fake_run(monkeypatch, tmp_path, tiny_arm_elf)
     model = tmp_path / "force_net"
     model.mkdir()
     (model / "force_net_model.h").write_text(
@@ -123,9 +124,9 @@ def test_a_passing_run_of_the_exported_model_is_recorded_for_the_card(monkeypatc
     assert rec["command"] == "tfg bench nn --model" and rec["date"]
 
 
-def test_a_run_of_another_model_or_a_failing_run_is_not_recorded(monkeypatch,
-                                                                 tmp_path: Path) -> None:
-    r = _fake_run(monkeypatch, tmp_path)
+def test_a_run_of_another_model_or_a_failing_run_is_not_recorded(
+        monkeypatch, tmp_path: Path, tiny_arm_elf: bytes) -> None:
+    r = _fake_run(monkeypatch, tmp_path, tiny_arm_elf)
     model = tmp_path / "force_net"
     model.mkdir()
     (model / "force_net_model.h").write_text('#define FORCE_NET_MODEL_HASH_HEX "00ff"\n')

@@ -18,9 +18,10 @@ bench: PASS
 """
 
 
-def test_benchmark_lines_are_parsed_and_rendered(monkeypatch, tmp_path: Path) -> None:
+def test_benchmark_lines_are_parsed_and_rendered(monkeypatch, tmp_path: Path,
+                                                 tiny_arm_elf: bytes) -> None:
     elf = tmp_path / "tfg_nn_bench.elf"
-    elf.write_bytes(b"")
+    elf.write_bytes(tiny_arm_elf)
 
     class Done:
         stdout, stderr, returncode = SAMPLE, "", 0

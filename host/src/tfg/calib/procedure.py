@@ -99,14 +99,14 @@ def check_steps(pwms: tuple[int, ...]) -> None:
 
 
 def _note_left_out(fw, pwms: tuple[int, ...]) -> None:
-    """Warn of the steps the rig will leave out under the stored table's clamp."""
+    """Say (-v) which steps the rig will leave out under the stored table's clamp."""
     from tfg.calib.clamp import clamp_counts, drivable_steps, left_out_note
 
     active = CalibTable.decode(fw.calib_get())
     clamp = clamp_counts(active.calib_id, active.points)
     dropped = drivable_steps(tuple(pwms), clamp)[1]
     if dropped:
-        log.warning(left_out_note(dropped, clamp))
+        log.info(left_out_note(dropped, clamp))  # a campaign calibrates many: not a warning
 
 
 def run_sim(unit: str, pwms: tuple[int, ...] = DEFAULT_PWMS, gauge: str = "sim",
