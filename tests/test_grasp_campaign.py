@@ -64,3 +64,21 @@ def test_the_campaign_command_shows_its_grasps_unless_quiet(sim_unit, capsys):
     assert "tofu" in shown.out
     assert gc.main([*args, "-q"]) == 0
     assert capsys.readouterr().err == ""
+
+
+def test_tfg_bench_grasps_runs_the_campaign_and_writes_its_trials(sim_unit, capsys, tmp_path):
+    import json
+
+    from tfg.cli.main import main as tfg
+
+    out = tmp_path / "trials.json"
+    assert tfg(["bench", "grasps", "--n", "1", "--kinds", "tofu", "--chip-n", "0", "--jobs",
+                "1", "--json", str(out)]) == 0
+    rows = [line.split() for line in capsys.readouterr().out.splitlines()]
+    tofu = next(r for r in rows if r and r[0] == "tofu")
+    assert tofu[1] == "1"  # one object of the type, grasped
+    trials = json.loads(out.read_text())["trials"]
+    assert [t["kind"] for t in trials] == ["tofu"]
+    with pytest.raises(SystemExit) as exc:  # a usage error: one line, exit 2
+        tfg(["bench", "grasps", "--kinds", "banana"])
+    assert exc.value.code == 2

@@ -10,7 +10,7 @@ from pathlib import Path
 
 from tfg._sim import require_hil_sim
 from tfg.cli import args as cli_args
-from tfg.cli import bench_force, bench_nn, bench_units, output, train_cmd
+from tfg.cli import bench_force, bench_grasps, bench_nn, bench_units, output, train_cmd
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -29,6 +29,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     bench_nn.add_parser(bench_sub)
     bench_force.add_parser(bench_sub)
     bench_units.add_parser(bench_sub)
+    bench_grasps.add_parser(bench_sub)
     train_cmd.add_bench_parser(bench_sub)
     faults = bench_sub.add_parser(
         "bus-faults", help="bus cycles with injected wire faults, checked against the truth",
