@@ -44,3 +44,22 @@ def test_the_check_finds_a_missing_file():
     assert PATH.findall("see design/int8.md or models/force_net/NOPE.md") == [
         "design/int8.md", "models/force_net/NOPE.md"]
     assert not (ROOT / "design/int8.md").exists()
+
+
+def test_every_option_and_argument_of_every_command_says_what_it_is():
+    import argparse
+
+    from tfg.cli.main import build_parser
+
+    missing = []
+
+    def walk(parser: argparse.ArgumentParser, path: str) -> None:
+        for action in parser._actions:
+            if isinstance(action, argparse._SubParsersAction):
+                for name, sub in action.choices.items():
+                    walk(sub, f"{path} {name}")
+            elif action.help is None:
+                missing.append(f"{path} {'/'.join(action.option_strings) or action.dest}")
+
+    walk(build_parser(), "tfg")
+    assert missing == []

@@ -82,7 +82,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     f.set_defaults(run=_run_force)
     s = csub.add_parser("show", help="check a calibration file and print it",
                         description="Load a calibration file; refuse it if it is not usable.")
-    s.add_argument("file")
+    s.add_argument("file", help="the calibration file (calib/<unit>.json)")
     s.add_argument("--unit", type=unit_name, help="refuse a file for any other unit")
     s.set_defaults(run=_run_show)
     d = csub.add_parser("default", help="write the reference build's default calibration",

@@ -37,7 +37,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                     help="training samples (default 4000)")
     fn.add_argument("--epochs", type=_positive_int, default=30, help="epochs (default 30)")
     fn.add_argument("--seed", type=cli_args.SEED, default=0, help="data + init seed")
-    fn.add_argument("--batch-size", type=_positive_int, default=128)
+    fn.add_argument("--batch-size", type=_positive_int, default=128,
+                    help="samples per optimiser step (default 128)")
     fn.add_argument("--lr", type=cli_args.number(0.0, 10.0, above_lo=True), default=5e-3,
                     help="peak learning rate (one-cycle)")
     fn.add_argument("--attention", choices=("query", "full"), default="query",
@@ -66,7 +67,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                     "data set first.")
     q.add_argument("--model", type=Path, default=Path(DEFAULT_MODEL_DIR),
                    help=f"checkpoint directory (default {DEFAULT_MODEL_DIR})")
-    q.add_argument("--calib-samples", type=_positive_int, default=1000)
+    q.add_argument("--calib-samples", type=_positive_int, default=1000,
+                   help="samples that set the int8 ranges (default 1000)")
     q.add_argument("--eval-samples", type=_positive_int, default=500,
                    help="held-out samples for the error report (default 500)")
     q.add_argument("--qat-epochs", type=_non_negative_int, default=0,
@@ -81,7 +83,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                     "constants, arena size, model hash, schema version) and MODEL_CARD.md "
                     "from quantized.json. --check regenerates in memory and exits 1 naming "
                     "any stale file.")
-    ex.add_argument("--model", type=Path, default=Path(DEFAULT_MODEL_DIR))
+    ex.add_argument("--model", type=Path, default=Path(DEFAULT_MODEL_DIR),
+                    help=f"checkpoint directory with quantized.json (default {DEFAULT_MODEL_DIR})")
     ex.add_argument("--out", type=Path, default=None,
                     help="output directory (default: the model directory)")
     ex.add_argument("--check", action="store_true",
@@ -223,8 +226,10 @@ def add_bench_parser(bench_sub: argparse._SubParsersAction) -> None:
         "nn-host", help="float inference time of the force network in PyTorch on this CPU",
         description="Per-call (batch 1) float inference time of the force network in "
                     "PyTorch on this CPU: the whole network and the MCU part alone.")
-    nn_host.add_argument("--model", type=Path, default=Path(DEFAULT_MODEL_DIR))
-    nn_host.add_argument("--calls", type=_positive_int, default=500)
+    nn_host.add_argument("--model", type=Path, default=Path(DEFAULT_MODEL_DIR),
+                         help=f"checkpoint directory (default {DEFAULT_MODEL_DIR})")
+    nn_host.add_argument("--calls", type=_positive_int, default=500,
+                         help="timed calls per measurement (default 500)")
     nn_host.add_argument("--threads", type=_positive_int, default=None,
                          help="torch CPU threads (default: torch's choice)")
     nn_host.add_argument("--json", action="store_true", help="print results as JSON")
