@@ -239,3 +239,24 @@ def test_tfg_move_reports_a_blocked_press_once_it_has_settled(monkeypatch, capsy
     true_N = rig.true_force_N()
     assert abs(reported_N - true_N) <= max(0.2, 0.02 * true_N), (reported_N, true_N)
     assert 9.0 < true_N <= 10.0 * PEAK_RATIO_MAX
+
+
+def test_tfg_leader_sets_the_spring_and_the_mode(monkeypatch, capsys):
+    # The same 1 N/mm spring at 70 mm as above, from the command line.
+    import contextlib
+
+    from hil_sim.plant.params import GripperParams
+    from hil_sim.scenarios.grip_rig import GripRig
+    from tfg.cli import device_cmd
+    from tfg.cli.main import main
+
+    g = _gripper(GripRig(params=GripperParams().servo_params()))
+    monkeypatch.setattr(device_cmd, "_session", lambda *a, **k: contextlib.nullcontext(g))
+    assert main(["leader", "--port", "virtual", "--k", "1", "--rest-mm", "70"]) == 0
+    assert "leader: 1 N/mm from 70 mm; mode teleop_leader" in capsys.readouterr().out
+    g.wait(4.0)
+    assert g.state().mode == "TELEOP_LEADER"
+    assert abs(g.state().width_mm - 70.0) < 1.0
+    with pytest.raises(SystemExit) as exc:  # the firmware's 10 N ceiling, refused up front
+        main(["leader", "--port", "virtual", "--rest-mm", "70", "--push-max", "45"])
+    assert exc.value.code == 2

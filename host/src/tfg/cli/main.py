@@ -22,6 +22,7 @@ from tfg.cli import (
     bench_cmd,
     calib_cmd,
     device_cmd,
+    leader_cmd,
     link_cmds,
     move_cmd,
     nn_cmd,
@@ -65,6 +66,7 @@ def build_parser() -> argparse.ArgumentParser:
     device_cmd.add_parser(sub)
     move_cmd.add_parser(sub)  # tfg move (position mode)
     verbs_cmd.add_parser(sub)  # tfg stop, set-force, mode, clear-faults, reboot
+    leader_cmd.add_parser(sub)
     link_cmds.add_parsers(sub)  # devices, monitor, flash, calib push/pull, bench link
     return parser
 
