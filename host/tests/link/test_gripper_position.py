@@ -26,6 +26,19 @@ PEAK_RATIO_MAX = 1.10
 HOLD_TOL_N = 0.05
 
 
+def _reference_build_rig():
+    """Two servos with the reference build's friction (the one the datasheet calibration
+    assumes), no plant."""
+    from hil_sim.lockstep import FirmwareNotBuilt
+    from hil_sim.plant.params import GripperParams
+    from hil_sim.scenarios.grip_rig import GripRig
+
+    try:
+        return GripRig(params=GripperParams().servo_params())
+    except FirmwareNotBuilt as exc:
+        pytest.fail(str(exc))
+
+
 def _gripper(rig, on_advance=None) -> Gripper:
     g = Gripper(LockstepTransport(rig, on_advance=on_advance))
     g.connect()
@@ -45,16 +58,9 @@ def test_move_to_40_then_20_mm_arrives_within_the_tolerance(rig):
 
 
 def test_move_onto_an_object_is_blocked_and_presses_at_most_the_ceiling():
-    from hil_sim.lockstep import FirmwareNotBuilt
-    from hil_sim.plant.params import GripperParams
-    from hil_sim.scenarios.grip_rig import GripRig
-
-    try:
-        # The reference build's friction, which the datasheet calibration assumes: with the
-        # XL430 model's generic gear friction (1.2 N, not 0.45 N) it would hold ~1 N, not 2 N.
-        rig = GripRig(params=GripperParams().servo_params())
-    except FirmwareNotBuilt as exc:
-        pytest.fail(str(exc))
+    # The reference build's friction, which the datasheet calibration assumes: with the
+    # XL430 model's generic gear friction (1.2 N, not 0.45 N) it would hold ~1 N, not 2 N.
+    rig = _reference_build_rig()
     peak = {"N": 0.0}
 
     def probe(r) -> None:
@@ -135,14 +141,7 @@ def test_teleop_leader_springs_the_open_rings_to_the_rest_width():
     # on a 0.2 N/mm spring is 2.3 mm per ring at most), then leaves them; grasps are refused
     # in this mode. The quarter of the back-EMF left as damping (~0.8 N per mm/s) against
     # 0.2 N/mm makes that a ~4 s approach.
-    from hil_sim.lockstep import FirmwareNotBuilt
-    from hil_sim.plant.params import GripperParams
-    from hil_sim.scenarios.grip_rig import GripRig
-
-    try:
-        rig = GripRig(params=GripperParams().servo_params())
-    except FirmwareNotBuilt as exc:
-        pytest.fail(str(exc))
+    rig = _reference_build_rig()
     g = _gripper(rig)
     open_mm = g.state().width_mm
     g.set_mode("teleop_leader")
@@ -163,14 +162,7 @@ def test_leader_spring_set_over_the_link_sets_where_the_rings_rest():
     # A 1 N/mm spring resting at 70 mm, set before the mode: the open rings are pulled in to
     # 70 mm, within the friction band (0.35 N of breakaway left over the made-up running
     # friction on 1 N/mm: 0.35 mm per ring).
-    from hil_sim.lockstep import FirmwareNotBuilt
-    from hil_sim.plant.params import GripperParams
-    from hil_sim.scenarios.grip_rig import GripRig
-
-    try:
-        rig = GripRig(params=GripperParams().servo_params())
-    except FirmwareNotBuilt as exc:
-        pytest.fail(str(exc))
+    rig = _reference_build_rig()
     g = _gripper(rig)
     g.set_leader_spring(1.0, 70.0)
     g.set_mode("teleop_leader")
@@ -245,12 +237,10 @@ def test_tfg_leader_sets_the_spring_and_the_mode(monkeypatch, capsys):
     # The same 1 N/mm spring at 70 mm as above, from the command line.
     import contextlib
 
-    from hil_sim.plant.params import GripperParams
-    from hil_sim.scenarios.grip_rig import GripRig
     from tfg.cli import device_cmd
     from tfg.cli.main import main
 
-    g = _gripper(GripRig(params=GripperParams().servo_params()))
+    g = _gripper(_reference_build_rig())
     monkeypatch.setattr(device_cmd, "_session", lambda *a, **k: contextlib.nullcontext(g))
     assert main(["leader", "--port", "virtual", "--k", "1", "--rest-mm", "70"]) == 0
     assert "leader: 1 N/mm from 70 mm; mode teleop_leader" in capsys.readouterr().out

@@ -10,8 +10,7 @@ from pathlib import Path
 
 from tfg._sim import require_hil_sim
 from tfg.cli import args as cli_args
-
-KINDS = ("tofu", "chip", "tomato", "dropper", "vine_tomato")
+from tfg.cli.bench_units import KINDS
 
 
 def add_parser(bench_sub: argparse._SubParsersAction) -> None:
